@@ -1,6 +1,6 @@
 """The ``motionlib`` command: release, validate and grade exercise sets.
 
-    motionlib release    [--solutions DIR] [--out DIR] [--bundle ZIP]
+    motionlib release    [--solutions DIR] [--out DIR] [--bundle ZIP] [--check]
     motionlib validate   [--solutions DIR] [--jobs N]
     motionlib grade      SUBMISSION... --out DIR [--solutions DIR] [--jobs N] [--timeout S] [--seed S]
     motionlib gradescope --out autograder.zip [--solutions DIR] [--seed S]
@@ -75,6 +75,11 @@ def _parser() -> argparse.ArgumentParser:
     release.add_argument("--solutions", type=Path, default=Path("solutions"))
     release.add_argument("--out", type=Path, default=Path("exercises"))
     release.add_argument("--bundle", type=Path, default=Path("dist/motionlib-exercises.zip"))
+    release.add_argument(
+        "--check",
+        action="store_true",
+        help="write nothing; exit 1 if --out is not what release writes (up to rounding)",
+    )
 
     validate = commands.add_parser("validate", help="prove every exercise set sound")
     validate.add_argument("--solutions", type=Path, default=Path("solutions"))
@@ -97,8 +102,14 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _release(args: argparse.Namespace) -> int:
-    from .grading.release import release
+    from .grading.release import release, release_files
 
+    if args.check:
+        from .grading.staleness import committed_files, differences, explain
+
+        found = differences(committed_files(args.out), release_files(args.solutions))
+        print(explain(found))
+        return 1 if found else 0
     written = release(args.solutions, args.out, args.bundle)
     print(f"released {len(written)} files to {args.out} and {args.bundle}")
     return 0
