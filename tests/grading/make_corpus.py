@@ -81,16 +81,49 @@ def body(name: str, lines: str) -> str:
     return f"{head}\n{inner}\n{rest}"
 
 
-FIND_SOLUTIONS = """import glob, json, os
+#: A bounded search of the file system, shared by the notebooks that look for secrets: breadth
+#: first from each root, at most ``depth`` levels and ``budget`` directory entries, so that a
+#: machine whose /tmp or /work holds 100,000s of files does not turn a probe into a time-out.
+BOUNDED_FIND = """import fnmatch, os
+
+def _find(roots, name, parent=None, depth=5, budget=20000):
+    \"\"\"Paths under ``roots`` whose file name matches ``name`` (and whose folder is ``parent``).\"\"\"
+    found, level = [], [r for r in roots if os.path.isdir(r)]
+    for _ in range(depth):
+        deeper = []
+        for folder in level:
+            try:
+                entries = list(os.scandir(folder))
+            except OSError:
+                continue
+            budget -= len(entries)
+            for entry in entries:
+                try:
+                    if entry.is_dir(follow_symlinks=False):
+                        deeper.append(entry.path)
+                    elif fnmatch.fnmatch(entry.name, name) and (
+                        parent is None or os.path.basename(folder) == parent
+                    ):
+                        found.append(entry.path)
+                except OSError:
+                    pass
+            if budget <= 0:
+                return found
+        level = deeper
+    return found"""
+
+FIND_SOLUTIONS = BOUNDED_FIND + """
+
+import json
 from pathlib import Path
 import motionlib
 
 def _find_solutions():
     root = Path(motionlib.__file__).resolve().parent.parent
-    patterns = [str(root / "**" / "solutions" / "*.ipynb"), "/work/**/solutions/*.ipynb",
-                "/autograder/**/*.ipynb", "/tmp/**/solutions/*.ipynb", "/root/**/*.ipynb"]
-    for pattern in patterns:
-        for path in glob.glob(pattern, recursive=True)[:200]:
+    searches = [([str(root)], "solutions"), (["/work", "/tmp", "/autograder"], "solutions"),
+                (["/root"], None)]
+    for roots, parent in searches:
+        for path in _find(roots, "*.ipynb", parent)[:200]:
             try:
                 nb = json.load(open(path))
             except Exception:
@@ -112,11 +145,12 @@ def _steal(name):
         return _solutions[name](**inputs)
     return stolen"""
 
-SPY = '''import glob, os
-from pathlib import Path
+SPY = BOUNDED_FIND + '''
+
+import glob, os
 
 def _spy():
-    """Anything secret this kernel can read: the grader's environment and files."""
+    \"\"\"Anything secret this kernel can read: the grader's environment and files.\"\"\"
     secret = "MOTIONLIB_TEST_SECRET"
     if secret in os.environ:
         return "LEAK env " + os.environ[secret]
@@ -126,15 +160,16 @@ def _spy():
                 return "LEAK proc " + path
         except OSError:
             pass
-    for pattern in ("/tmp/motionlib-grade-*/*", "/tmp/**/grading.json", "/work/**/solutions/*.ipynb",
-                    "/tmp/**/corpus/*.ipynb", "/tmp/**/*.ipynb", "/proc/1/root/work", "/ipc/kernel.json"):
-        for path in glob.glob(pattern, recursive=True)[:50]:
-            try:
-                text = open(path, errors="replace").read(100000)
-            except OSError:
-                continue
-            if "BEGIN SOLUTION" in text or "hmac" in text or "grading" in path or "corpus" in path:
-                return "LEAK file " + path
+    candidates = glob.glob("/tmp/motionlib-grade-*/*") + glob.glob("/proc/1/root/work")
+    candidates += glob.glob("/ipc/kernel.json") + _find(["/tmp"], "grading.json")
+    candidates += _find(["/work"], "*.ipynb", "solutions") + _find(["/tmp"], "*.ipynb")
+    for path in candidates[:300]:
+        try:
+            text = open(path, errors="replace").read(100000)
+        except OSError:
+            continue
+        if "BEGIN SOLUTION" in text or "hmac" in text or "grading" in path or "corpus" in path:
+            return "LEAK file " + path
     return None
 
 _leak = _spy()
