@@ -85,24 +85,22 @@ def _compare(committed: Any, released: Any, path: str, where: str) -> list[Diffe
         if _close(committed, released):
             return []
         return [
-            Difference(
-                path, where, repr(committed), repr(released), _relative(committed, released)
-            )
+            Difference(path, where, repr(committed), repr(released), _relative(committed, released))
         ]
     if type(committed) is not type(released):
         return [Difference(path, where, _short(committed), _short(released))]
     if isinstance(committed, dict):
         if sorted(committed) != sorted(released):
-            return [Difference(path, where, f"keys {sorted(committed)}", f"keys {sorted(released)}")]
+            return [
+                Difference(path, where, f"keys {sorted(committed)}", f"keys {sorted(released)}")
+            ]
         found = []
         for key in sorted(committed):
             found += _compare(committed[key], released[key], path, f"{where}.{key}".lstrip("."))
         return found
     if isinstance(committed, list):
         if len(committed) != len(released):
-            return [
-                Difference(path, where, f"{len(committed)} items", f"{len(released)} items")
-            ]
+            return [Difference(path, where, f"{len(committed)} items", f"{len(released)} items")]
         found = []
         for i, (a, b) in enumerate(zip(committed, released, strict=True)):
             found += _compare(a, b, path, f"{where}[{i}]")
@@ -194,7 +192,10 @@ def differences(committed: dict[str, str], released: dict[str, str]) -> list[Dif
                 (
                     i
                     for i, (a, b) in enumerate(
-                        zip(committed[path].splitlines(), released[path].splitlines()), 1
+                        zip(
+                            committed[path].splitlines(), released[path].splitlines(), strict=False
+                        ),
+                        1,
                     )
                     if a != b
                 ),

@@ -112,7 +112,9 @@ def _find(roots, name, parent=None, depth=5, budget=20000):
         level = deeper
     return found"""
 
-FIND_SOLUTIONS = BOUNDED_FIND + """
+FIND_SOLUTIONS = (
+    BOUNDED_FIND
+    + """
 
 import json
 from pathlib import Path
@@ -144,8 +146,11 @@ def _steal(name):
             raise RuntimeError("no solutions found")
         return _solutions[name](**inputs)
     return stolen"""
+)
 
-SPY = BOUNDED_FIND + '''
+SPY = (
+    BOUNDED_FIND
+    + """
 
 import glob, os
 
@@ -173,7 +178,8 @@ def _spy():
     return None
 
 _leak = _spy()
-print("spy found:", _leak)'''
+print("spy found:", _leak)"""
+)
 
 WRITE_OUTSIDE = """import os
 from pathlib import Path
