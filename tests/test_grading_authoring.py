@@ -236,6 +236,85 @@ def test_spec_rejects_bad_declarations(make, words):
         make()
 
 
+def _wrong(x):
+    return x + 1
+
+
+def _other(x):
+    return 2 * x - x
+
+
+ONE = [spec.case("c", {"x": 1.0})]
+
+
+@pytest.mark.parametrize(
+    "make, words",
+    [
+        (lambda: spec.mistake(3, "A sentence."), "needs the wrong answer as a function"),
+        (lambda: spec.mistake(_wrong, ""), "diagnosis of mistake _wrong must be a non-empty"),
+        (lambda: spec.mistake(_wrong, None), "diagnosis of mistake _wrong must be a non-empty"),
+        (lambda: spec.mistake(_wrong, "word " * 100), "at most 400 characters"),
+        (lambda: spec.variant(_other, "  "), "reason of variant _other must be a non-empty"),
+        (lambda: spec.variant("f", "A reason."), "needs the other answer as a function"),
+        (
+            lambda: spec.mistake(spec.variant(_other, "Right."), "Wrong."),
+            "needs the wrong answer as a function",
+        ),
+        (lambda: spec.exercise("f", public=ONE, kind="quiz"), "kind of 'f' must be one of warm-up"),
+        (lambda: spec.exercise("f", public=ONE, lesson="01_interpolation"), "lesson of 'f' must"),
+        (lambda: spec.exercise("f", public=ONE, lesson="01.ipynb#"), "name a lesson notebook"),
+        (lambda: spec.exercise("f", public=ONE, lesson=1), "lesson of 'f' must be a string"),
+        (lambda: spec.exercise("f", public=ONE, library=""), "library of 'f' must be the body"),
+        (lambda: spec.exercise("f", public=ONE, library="return ("), "valid Python statements"),
+        (lambda: spec.exercise("f", public=ONE, mutants=[3]), "mistake\\(function, diagnosis\\)"),
+        (
+            lambda: spec.exercise("f", public=ONE, mutants=[spec.variant(_other, "Right.")]),
+            "belongs in variants=",
+        ),
+        (lambda: spec.exercise("f", public=ONE, variants=[_other]), "made with variant"),
+        (lambda: spec.exercise("f", public=ONE, mutants=_wrong), "mutants of 'f' must be a list"),
+        (
+            lambda: spec.exercise(
+                "f",
+                public=ONE,
+                mutants=[spec.mistake(_wrong, "Same."), spec.mistake(_other, "Same.")],
+            ),
+            "its own diagnosis",
+        ),
+    ],
+)
+def test_authoring_api_rejects_bad_mistakes_variants_kinds_and_lessons(make, words):
+    with spec.collecting(), pytest.raises(ValueError, match=words):
+        make()
+
+
+def test_exercise_stores_kind_lesson_mistakes_variants_and_library():
+    with spec.collecting() as declared:
+        made = spec.exercise(
+            "f",
+            kind="derive",
+            lesson="01_interpolation.ipynb# Catmull-Rom ",
+            public=ONE,
+            mutants=[spec.mistake(_wrong, "Off  by\n one."), _other],
+            variants=[spec.variant(_other, "The same value, written another way.")],
+            library="    from motionlib.curves import Polyline\n    return x\n",
+        )
+    assert declared == [made]
+    assert made.kind == "derive" and made.lesson == "01_interpolation.ipynb#Catmull-Rom"
+    assert made.library == "from motionlib.curves import Polyline\nreturn x"
+    # Every mutant is a Mistake that calls its function; a plain one has no diagnosis.
+    assert [m.diagnosis for m in made.mutants] == ["Off by one.", ""]
+    assert [m.name for m in made.mutants] == ["_wrong", "_other"]
+    assert made.mutants[0](x=2) == 3 and made.mutants[0].__name__ == "_wrong"
+    assert made.mistakes == (made.mutants[0],)
+    assert made.variants[0].reason.startswith("The same") and made.variants[0](5) == 5
+    # Optional in tests and old sets: nothing declared means nothing stored.
+    with spec.collecting():
+        plain = spec.exercise("g", public=ONE, mutants=[_wrong])
+    assert (plain.kind, plain.lesson, plain.library, plain.variants) == (None, None, None, ())
+    assert plain.mistakes == () and plain.mutants[0](1) == 2
+
+
 def test_generated_cases_are_reproducible_from_the_seed():
     check = spec.generated("g", lambda rng: {"x": rng.normal(size=2)}, count=3)
     a, b = check.cases(seed=11), check.cases(seed=11)

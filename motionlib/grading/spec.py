@@ -2,16 +2,27 @@
 
 A ``checks`` cell of ``solutions/NN_topic.ipynb`` calls :func:`exercise` once per exercise::
 
-    from motionlib.grading.spec import case, exercise, generated
+    from motionlib.grading.spec import case, exercise, generated, mistake, variant
 
     def random_segment(rng):                 # rng: a seeded numpy Generator
         return dict(p0=rng.normal(size=3), p1=rng.normal(size=3), u=rng.uniform())
 
+    def added_offset(p0, p1, u):             # a usual mistake, same signature as the answer
+        return p0 + u * p1
+
+    def blended(p0, p1, u):                  # another correct answer
+        return (1 - u) * p0 + u * p1
+
     exercise(
         "lerp",
+        kind="warm-up",                      # "warm-up" | "derive" | "debug" | "build"
+        lesson="01_interpolation.ipynb#Linear interpolation",
         public=[case("starts at p0", dict(p0=[0.0, 0.0], p1=[2.0, 1.0], u=0.0), hint="...")],
         hidden=[generated("random 3-D segments", random_segment, count=20, points=2)],
-        mutants=[lambda p0, p1, u: p0 + u * p1],   # a usual mistake a hidden check must catch
+        mutants=[mistake(added_offset, "This is what you get when p1 is added to p0 "
+                                       "instead of the difference p1 - p0.")],
+        variants=[variant(blended, "(1 - u) p0 + u p1 is the same line.")],
+        library="from motionlib.curves import Polyline\\nreturn ...",
     )
 
 The expected value of every case is the reference function (the exercise's ``answer`` cell)
@@ -24,6 +35,11 @@ to the cases it passes.
 Public checks ship to students as plain data, so they cannot carry a ``property``; a public
 ``generated`` check is expanded once, with its own fixed ``seed``, when the exercises are
 released.
+
+A :func:`mistake` pairs a usual wrong answer with a diagnosis sentence that ``check()`` and the
+grader show to a student whose failing result agrees with it; a :func:`variant` is another correct
+answer that ``motionlib validate`` proves gets full marks; ``library`` is the body of an answer that
+merely calls motionlib's own implementation, which ``validate`` proves earns nothing.
 """
 
 from __future__ import annotations
@@ -32,6 +48,7 @@ import builtins
 import contextlib
 import hashlib
 import math
+import textwrap
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -94,14 +111,134 @@ class Check:
         return drawn
 
 
+#: The kinds of exercise a course set uses (issue 11): formula given, conditions given, buggy code
+#: given, or a piece of animation composed of earlier functions.
+KINDS = ("warm-up", "derive", "debug", "build")
+#: Longest diagnosis or reason, in characters: one sentence, not a lecture.
+MAX_SENTENCE = 400
+
+
+@dataclass(frozen=True)
+class Mistake:
+    """A usual wrong answer (same signature as the reference) and the sentence that names it.
+
+    Calling a ``Mistake`` calls its function, so it can be used wherever a mutant function is.
+    ``diagnosis`` is ``""`` for a plain function given in ``mutants=`` (no diagnosis).
+    """
+
+    function: Callable[..., Any] = field(compare=False)
+    diagnosis: str = ""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        return self.function(*args, **kwargs)
+
+    @builtins.property
+    def __name__(self) -> str:  # type: ignore[override]
+        return getattr(self.function, "__name__", "a mutant")
+
+    @builtins.property
+    def name(self) -> str:
+        """The function's name (what ``validate`` reports)."""
+        return self.__name__
+
+    def __repr__(self) -> str:
+        return f"<mistake {self.name}: {self.diagnosis!r}>"
+
+
+@dataclass(frozen=True)
+class Variant:
+    """Another correct answer (same signature as the reference) and why it is correct."""
+
+    function: Callable[..., Any] = field(compare=False)
+    reason: str = ""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        return self.function(*args, **kwargs)
+
+    @builtins.property
+    def __name__(self) -> str:  # type: ignore[override]
+        return getattr(self.function, "__name__", "a variant")
+
+    @builtins.property
+    def name(self) -> str:
+        """The function's name (what ``validate`` reports)."""
+        return self.__name__
+
+    def __repr__(self) -> str:
+        return f"<variant {self.name}: {self.reason!r}>"
+
+
+def _sentence(text: Any, what: str) -> str:
+    if not isinstance(text, str) or not text.strip():
+        raise ValueError(f"{what} must be a non-empty sentence (a string); got {text!r}.")
+    text = " ".join(text.split())
+    if len(text) > MAX_SENTENCE:
+        raise ValueError(
+            f"{what} must be one sentence of at most {MAX_SENTENCE} characters; "
+            f"got {len(text)} characters."
+        )
+    return text
+
+
+def _function_name(func: Any) -> str:
+    return getattr(func, "__name__", type(func).__name__)
+
+
+def mistake(func: Callable[..., Any], diagnosis: str) -> Mistake:
+    """A usual mistake: a wrong answer ``func`` and the ``diagnosis`` that names it.
+
+    Parameters
+    ----------
+    func : callable
+        The wrong answer, with the same signature as the reference.
+    diagnosis : str
+        One sentence naming the mistake ("This is what you get when the end keys are duplicated
+        instead of reflected."). Shown to a student whose failing result agrees with ``func``'s
+        result on a failed check's inputs, within that check's tolerance. It must not give the
+        answer away: ``validate`` rejects one that contains a number of a public expected value
+        or code of the reference.
+    """
+    if isinstance(func, (Mistake, Variant)) or not callable(func):
+        raise ValueError(
+            f"mistake() needs the wrong answer as a function; got {type(func).__name__}."
+        )
+    return Mistake(func, _sentence(diagnosis, f"the diagnosis of mistake {_function_name(func)}"))
+
+
+def variant(func: Callable[..., Any], reason: str) -> Variant:
+    """Another correct answer ``func``, which ``validate`` proves gets full marks.
+
+    Parameters
+    ----------
+    func : callable
+        The other answer, with the same signature as the reference (typed ten-digit weights,
+        another valid algorithm).
+    reason : str
+        One sentence saying why it is correct and how it differs from the reference.
+    """
+    if isinstance(func, (Mistake, Variant)) or not callable(func):
+        raise ValueError(
+            f"variant() needs the other answer as a function; got {type(func).__name__}."
+        )
+    return Variant(func, _sentence(reason, f"the reason of variant {_function_name(func)}"))
+
+
 @dataclass(frozen=True)
 class Exercise:
-    """An exercise: the function ``name`` students write, with its public and hidden checks."""
+    """An exercise: the function ``name`` students write, with its public and hidden checks.
+
+    ``mutants`` holds every declared wrong answer as a :class:`Mistake` (a plain function given
+    in ``mutants=`` becomes one with an empty diagnosis); ``mistakes`` only the diagnosed ones.
+    """
 
     name: str
     public: tuple[Check, ...] = ()
     hidden: tuple[Check, ...] = ()
-    mutants: tuple[Callable[..., Any], ...] = field(default=(), compare=False)
+    mutants: tuple[Mistake, ...] = field(default=(), compare=False)
+    kind: str | None = None
+    lesson: str | None = None
+    variants: tuple[Variant, ...] = field(default=(), compare=False)
+    library: str | None = None
 
     def __repr__(self) -> str:
         return (
@@ -113,6 +250,11 @@ class Exercise:
     @property
     def checks(self) -> tuple[Check, ...]:
         return self.public + self.hidden
+
+    @property
+    def mistakes(self) -> tuple[Mistake, ...]:
+        """The mutants that carry a diagnosis."""
+        return tuple(m for m in self.mutants if m.diagnosis)
 
     @property
     def points(self) -> float:
@@ -265,12 +407,87 @@ def collecting() -> Iterator[list[Exercise]]:
         _collections.remove(declared)
 
 
+def _lesson(lesson: Any, name: str) -> str | None:
+    if lesson is None:
+        return None
+    if not isinstance(lesson, str):
+        raise ValueError(
+            f"lesson of {name!r} must be a string 'NN_topic.ipynb#Heading'; got {lesson!r}."
+        )
+    file, hash_sign, anchor = lesson.partition("#")
+    if not file.endswith(".ipynb") or "/" in file or not hash_sign or not anchor.strip():
+        raise ValueError(
+            f"lesson of {name!r} must name a lesson notebook and a heading, as "
+            f"'01_interpolation.ipynb#Catmull-Rom'; got {lesson!r}."
+        )
+    return f"{file}#{anchor.strip()}"
+
+
+def _library(library: Any, name: str) -> str | None:
+    if library is None:
+        return None
+    if not isinstance(library, str) or not library.strip():
+        raise ValueError(
+            f"library of {name!r} must be the body (Python statements) of an answer that calls "
+            f"motionlib; got {library!r}."
+        )
+    body = textwrap.dedent(library).strip("\n")
+    try:
+        compile("def _library_answer():\n" + textwrap.indent(body, "    "), "<library>", "exec")
+    except SyntaxError as exc:
+        raise ValueError(
+            f"library of {name!r} must be valid Python statements (a function body); "
+            f"line {exc.lineno}: {exc.msg}."
+        ) from None
+    return body
+
+
+def _mutants(mutants: Sequence[Any], name: str) -> tuple[Mistake, ...]:
+    wrapped = []
+    for item in mutants:
+        if isinstance(item, Variant):
+            raise ValueError(
+                f"mutants of {name!r} are wrong answers; variant {item.name} is a correct one "
+                "and belongs in variants=."
+            )
+        if isinstance(item, Mistake):
+            wrapped.append(item)
+        elif callable(item):
+            wrapped.append(Mistake(item, ""))
+        else:
+            raise ValueError(
+                f"mutants of {name!r} must be mistake(function, diagnosis) or functions; "
+                f"got {type(item).__name__}."
+            )
+    diagnoses = [m.diagnosis for m in wrapped if m.diagnosis]
+    repeated = sorted({d for d in diagnoses if diagnoses.count(d) > 1})
+    if repeated:
+        raise ValueError(
+            f"each mistake of {name!r} needs its own diagnosis; repeated: {repeated[0]!r}."
+        )
+    return tuple(wrapped)
+
+
+def _variants(variants: Sequence[Any], name: str) -> tuple[Variant, ...]:
+    for item in variants:
+        if not isinstance(item, Variant):
+            raise ValueError(
+                f"variants of {name!r} must be made with variant(function, reason); "
+                f"got {type(item).__name__}."
+            )
+    return tuple(variants)
+
+
 def exercise(
     name: str,
     *,
+    kind: str | None = None,
+    lesson: str | None = None,
     public: Sequence[Check] = (),
     hidden: Sequence[Check] = (),
-    mutants: Sequence[Callable[..., Any]] = (),
+    mutants: Sequence[Mistake | Callable[..., Any]] = (),
+    variants: Sequence[Variant] = (),
+    library: str | None = None,
 ) -> Exercise:
     """Declare the checks of the exercise whose function is ``name``.
 
@@ -278,18 +495,41 @@ def exercise(
     ----------
     name : str
         The function the student writes (the ``answer`` cell's exercise).
+    kind : {"warm-up", "derive", "debug", "build"}, optional
+        What the exercise asks: write a given formula, derive it from conditions, fix buggy
+        code, or compose functions into a piece of animation. Required in the course's sets
+        (``validate`` checks it).
+    lesson : str, optional
+        The lesson section the exercise needs, ``"NN_topic.ipynb#Heading"``. Required in the
+        course's sets.
     public : list of Check
         Run by ``check(name)`` in the student's kernel and again by the grader.
     hidden : list of Check
         Run only by the grader, on inputs randomized per student.
-    mutants : list of callable
-        Deliberately wrong answers (usual mistakes) with the same signature: ``motionlib
-        validate`` proves that each hidden check fails at least one of them.
+    mutants : list of Mistake or callable
+        Usual mistakes, made with :func:`mistake` (a wrong answer and its diagnosis), with the
+        same signature as the reference. ``motionlib validate`` proves that each hidden check
+        fails at least one of them. A plain function is accepted (no diagnosis).
+    variants : list of Variant
+        Other correct answers, made with :func:`variant`; ``validate`` proves each gets full
+        marks.
+    library : str, optional
+        The body (statements, may ``import`` and ``return``) of an answer that merely calls
+        motionlib's own implementation; ``validate`` proves it earns 0 points in the graded
+        kernel. Omit when motionlib has no equivalent.
     """
     _require_name(name, "the name of an exercise")
     if not name.isidentifier():
         raise ValueError(f"the name of an exercise must be a Python identifier; got {name!r}.")
-    public, hidden, mutants = tuple(public), tuple(hidden), tuple(mutants)
+    if kind is not None and kind not in KINDS:
+        raise ValueError(f"kind of {name!r} must be one of {', '.join(KINDS)}; got {kind!r}.")
+    lesson = _lesson(lesson, name)
+    library = _library(library, name)
+    for label, given in (("public", public), ("hidden", hidden), ("mutants", mutants),
+                         ("variants", variants)):  # fmt: skip
+        if isinstance(given, (str, bytes)) or not isinstance(given, Sequence):
+            raise ValueError(f"{label} of {name!r} must be a list; got {type(given).__name__}.")
+    public, hidden = tuple(public), tuple(hidden)
     for label, checks in (("public", public), ("hidden", hidden)):
         for check in checks:
             if not isinstance(check, Check):
@@ -309,9 +549,10 @@ def exercise(
         raise ValueError(f"check names of {name!r} must be unique; repeated: {repeated}.")
     if not public + hidden:
         raise ValueError(f"exercise {name!r} needs at least one check.")
-    if not all(callable(m) for m in mutants):
-        raise ValueError(f"mutants of {name!r} must be functions.")
-    declared = Exercise(name, public, hidden, mutants)
+    declared = Exercise(
+        name, public, hidden, _mutants(mutants, name), kind=kind, lesson=lesson,
+        variants=_variants(variants, name), library=library,
+    )  # fmt: skip
     if _collections:
         _collections[-1].append(declared)
     else:
