@@ -300,16 +300,29 @@ def execute_notebooks(paths: list[Path], timeout: int = 600, jobs: int = 2) -> l
 
 async def _execute(path: Path, timeout: int):
     import nbformat
-    from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
+    from traitlets.config import Config
 
     notebook = nbformat.read(path, as_version=4)
     env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
-    client = notebook_client_class()(
-        notebook,
-        timeout=timeout,
-        kernel_name="python3",
-        resources={"metadata": {"path": str(path.parent)}},
-    )
+    with tempfile.TemporaryDirectory(prefix="motionlib-site-kernel-") as sockets:
+        # Local sockets, not TCP: nothing else on the machine can talk to the build's kernels,
+        # and ipykernel has no reason to warn that its traffic is unencrypted.
+        config = Config({"KernelManager": {"transport": "ipc", "ip": str(Path(sockets) / "k")}})
+        client = notebook_client_class()(
+            notebook,
+            timeout=timeout,
+            kernel_name="python3",
+            resources={"metadata": {"path": str(path.parent)}},
+            config=config,
+        )
+        await _run_client(client, env, path, timeout)
+    return notebook
+
+
+async def _run_client(client, env: dict[str, str], path: Path, timeout: int) -> None:
+    from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
+
+    notebook = client.nb
     try:
         await client.async_execute(env=env)
     except CellExecutionError as exc:
@@ -323,7 +336,6 @@ async def _execute(path: Path, timeout: int):
         raise SiteBuildError(f"{path}: a cell ran longer than {timeout} s.") from exc
     except DeadKernelError as exc:
         raise SiteBuildError(f"{path}: the kernel died while running the notebook.") from exc
-    return notebook
 
 
 def notebook_client_class():
