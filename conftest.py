@@ -1,6 +1,9 @@
 """Test configuration shared by the whole suite."""
 
 import os
+import signal
+import subprocess
+import sys
 
 import matplotlib
 import pytest
@@ -31,3 +34,50 @@ def _close_figures():
     """No test leaves matplotlib figures open for the next one."""
     yield
     plt.close("all")
+
+
+def pytest_addoption(parser):
+    parser.addoption(
+        "--busy",
+        type=int,
+        default=0,
+        metavar="N",
+        help="run N busy processes (one core each) beside the tests for the whole session, "
+        "to prove that nothing depends on an idle machine (.ci/run uses --busy 2)",
+    )
+
+
+_BUSY: list[subprocess.Popen] = []
+
+
+def pytest_configure(config):
+    count = config.getoption("--busy")
+    if count < 0:
+        raise pytest.UsageError(f"--busy takes a number of processes >= 0, not {count}.")
+    for _ in range(count):
+        # Own session, so that the kill below takes exactly these processes and nothing else.
+        _BUSY.append(
+            subprocess.Popen(
+                [sys.executable, "-c", "while True: pass"],
+                start_new_session=True,
+                stdin=subprocess.DEVNULL,
+            )
+        )
+    if count:
+        pids = ", ".join(str(p.pid) for p in _BUSY)
+        print(f"--busy: {count} busy processes beside the tests (pids {pids})", flush=True)
+
+
+def busy_processes() -> list[int]:
+    """The pids of the busy processes this session started (for tests of the option)."""
+    return [p.pid for p in _BUSY if p.poll() is None]
+
+
+def pytest_unconfigure(config):
+    while _BUSY:
+        process = _BUSY.pop()
+        try:
+            os.killpg(process.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        process.wait()
