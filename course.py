@@ -21,6 +21,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 import venv
 from pathlib import Path
 
@@ -37,14 +38,43 @@ def run(*command: str | os.PathLike, **kwargs) -> None:
     subprocess.run([str(c) for c in command], check=True, **kwargs)
 
 
+#: What each install brings, for the first-use message: (what, size, time with a warm cache).
+INSTALLS = {
+    None: (
+        "JupyterLab, numpy, matplotlib, ipywidgets and motionlib",
+        "about 600 MB",
+        "1-3 minutes",
+    ),
+    "test": (
+        "the course with the test tools (pytest, nbval, hypothesis, scipy, geomdl, splines, "
+        "playwright, ruff)",
+        "about 800 MB",
+        "1-3 minutes",
+    ),
+    "site": ("the course with MathJax for the static site", "about 600 MB", "1-3 minutes"),
+}
+
+
 def ensure_venv(extra: str | None) -> None:
     if sys.version_info < (3, 10):  # noqa: UP036 (this script runs before any venv exists)
         raise SystemExit(f"Python 3.10 or newer is needed; this is {sys.version.split()[0]}.")
-    if not PYTHON.exists():
-        print(f"creating the virtual environment {VENV}", flush=True)
+    what, size, duration = INSTALLS[extra]
+    first = not PYTHON.exists()
+    if first:
+        print(
+            f"First use: creating the virtual environment {VENV} and installing {what} into it "
+            f"({size}; {duration} with a fast connection, longer on a slow one). Later starts "
+            "only check that it is up to date.",
+            flush=True,
+        )
         venv.EnvBuilder(with_pip=True).create(VENV)
+    else:
+        print(f"checking that {VENV} has {what} (a few seconds)", flush=True)
     target = f"{ROOT}[{extra}]" if extra else str(ROOT)
+    started = time.monotonic()
     run(PYTHON, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-e", target)
+    if first:
+        print(f"installed in {time.monotonic() - started:.0f} s", flush=True)
 
 
 def browser_tests_selected(args: list[str]) -> bool:
