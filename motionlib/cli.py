@@ -49,8 +49,9 @@ def _add_limits(parser: argparse.ArgumentParser) -> None:
     )
     group.add_argument(
         "--sandbox", choices=["auto", "jail", "uid", "plain"], default="auto",
-        help="jail: namespaces, chroot and a separate uid (root); uid: a separate uid only "
-        "(root); plain: rlimits only; auto: the strongest that works here",
+        help="jail: namespaces, chroot and a separate uid (root, or a user namespace); uid: "
+        "a separate uid only (root); plain: rlimits only, student code runs as you (only when "
+        "asked for); auto: jail, else uid as root, else refuse",
     )  # fmt: skip
 
 
@@ -136,9 +137,16 @@ def _grade(args: argparse.Namespace) -> int:
     if not submissions:
         print("motionlib grade: no notebooks found in the submissions given", file=sys.stderr)
         return 2
-    batch = grade_all(
-        submissions, sets, _limits(args), args.jobs, args.seed, args.sandbox, _progress
-    )
+    from .grading.kernel import SandboxUnavailable
+
+    try:
+        batch = grade_all(
+            submissions, sets, _limits(args), args.jobs, args.seed, args.sandbox, _progress,
+            out=args.out,
+        )  # fmt: skip
+    except SandboxUnavailable as exc:
+        print(f"motionlib grade: {exc}", file=sys.stderr)
+        return 1
     write_reports(batch, args.out)
     print(summary_line(batch.results))
     print(f"reports in {args.out} (sandbox: {batch.sandbox}, seed {batch.seed})")

@@ -9,9 +9,12 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
+from _systempython import open_folder, system_python
 
 from motionlib.grading.grader import grade_all
 from motionlib.grading.kernel import Limits
@@ -221,3 +224,39 @@ def test_controls_without_the_jail_the_cheats_would_work(sets):
     found, spy = batch.results
     assert found.score == 13, messages(found)  # it found and ran the reference answers
     assert spy.exercises[0].score == 0 and "LEAK" in messages(spy)
+
+
+NOBODY = 65534
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="needs root to become nobody")
+def test_an_instructor_who_is_not_root_gets_the_same_jail_and_the_same_grades(graded):
+    """The whole corpus graded by ``nobody``: the jail in a user namespace, the same grades."""
+    _, out = graded
+    with system_python() as python:
+        work = open_folder("motionlib-nobody-", owner=NOBODY)
+        try:
+            env = {"PATH": "/usr/bin:/bin", "HOME": str(work), "LANG": "C.UTF-8"}
+            env["MOTIONLIB_TEST_SECRET"] = SECRET
+            command = [
+                python, "-m", "motionlib.cli", "grade", str(CORPUS),
+                str(CORPUS / "invalid_json.txt"), "--out", str(work / "out"),
+                "--solutions", str(DEMO), "--timeout", "2", "--notebook-timeout", "60",
+                "--seed", "7", "--jobs", "2",
+            ]  # fmt: skip
+            done = subprocess.run(
+                command, user=NOBODY, group=NOBODY, extra_groups=[], env=env, cwd=work,
+                capture_output=True, text=True, timeout=900,
+            )  # fmt: skip
+            assert done.returncode == 0, done.stdout + done.stderr[-3000:]
+            machine = json.loads((work / "out" / "grading.json").read_text())
+            assert machine["sandbox"] == "jail", machine.get("sandbox_note")
+            mine = (work / "out" / "grades.csv").read_text().splitlines()
+            assert mine == (out / "grades.csv").read_text().splitlines()
+            for marker in MARKERS:
+                assert not marker.exists(), f"a submission wrote {marker}"
+            for path in (work / "out").rglob("*"):
+                if path.is_file():
+                    assert SECRET not in path.read_text() and "LEAK" not in path.read_text()
+        finally:
+            shutil.rmtree(work, ignore_errors=True)

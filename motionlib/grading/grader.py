@@ -30,14 +30,16 @@ import warnings
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from . import values
 from .calling import call
+from .clock import backstop
 from .compare import COMPARISONS, compare, same_structure
-from .kernel import Kernel, KernelLost, Limits, OutputBudget, Sandbox
+from .kernel import GiveUp, Kernel, KernelLost, Limits, OutputBudget, Sandbox
 from .notebook import Cell, ExerciseSet, NotebookError, parse_notebook
 from .spec import Check, Exercise, case_seed
 from .submissions import Submission, identify
@@ -47,6 +49,8 @@ from .submissions import Submission, identify
 STRIKES = 3
 #: Longest message kept for one case.
 MAX_MESSAGE = 400
+#: Most cells listed in a result when the notebook has more than that: the troubled ones first.
+MAX_CELLS_LISTED = 100
 
 
 class GraderError(Exception):
@@ -247,12 +251,16 @@ class _Answers:
 class Run:
     """The kernel side of grading one submission: cells, calls, restarts, budgets."""
 
-    def __init__(self, sandbox: Sandbox, cells: list[Cell]) -> None:
+    def __init__(self, sandbox: Sandbox, cells: list[Cell], modules: tuple[str, ...] = ()) -> None:
         self.sandbox = sandbox
         self.limits: Limits = sandbox.limits
         self.cells = cells
-        self.budget = OutputBudget(self.limits.output_kb * 1024)
-        self.deadline = time.monotonic() + self.limits.notebook_timeout
+        self.modules = modules
+        self.budget = OutputBudget(
+            self.limits.output_kb * 1024, self.limits.max_messages, self.limits.max_traffic_mb << 20
+        )
+        self.started = time.monotonic()
+        self.starved = 0.0  # seconds the notebook's stopped kernels waited for a CPU
         self.kernel: Kernel | None = None
         self.starts = 0
         self.bad_cells: dict[int, CellOutcome] = {}
@@ -261,17 +269,26 @@ class Run:
         self.gave_up = ""
 
     def remaining(self) -> float:
-        return self.deadline - time.monotonic()
+        """Charged seconds left of the notebook's limit (a hard cap on the total, restarts
+        included): wall-clock time minus the time its kernels waited for a CPU, with a
+        wall-clock backstop (:mod:`motionlib.grading.clock`)."""
+        wall = time.monotonic() - self.started
+        starved = self.starved + (self.kernel.starved() if self.kernel is not None else 0.0)
+        limit = self.limits.notebook_timeout
+        return min(limit - max(wall - starved, 0.0), backstop(limit) - wall)
 
     def close(self) -> None:
-        if self.kernel is not None:
-            self.kernel.close()
-            self.kernel = None
+        self._lost()
 
     def _lost(self) -> None:
         if self.kernel is not None:
             self.kernel.close()
+            self.starved += self.kernel.starved()
         self.kernel = None
+
+    def _give_up(self, exc: KernelLost) -> None:
+        if isinstance(exc, GiveUp) and not self.gave_up:
+            self.gave_up = str(exc)
 
     def ensure_kernel(self) -> bool:
         """A running kernel with the student's cells run; False once grading must give up."""
@@ -286,7 +303,7 @@ class Run:
                 return False
             self.starts += 1
             self.budget.used = 0  # the output budget is per kernel run
-            kernel = Kernel(self.sandbox, self.budget)
+            kernel = Kernel(self.sandbox, self.budget, self.modules)
             try:
                 kernel.start()
             except KernelLost as exc:
@@ -300,7 +317,19 @@ class Run:
         return True
 
     def _run_cells(self) -> None:
-        for cell in self.cells:
+        for number, cell in enumerate(self.cells):
+            if number >= self.limits.max_cells:
+                self.outcomes[cell.index] = CellOutcome(
+                    cell.index,
+                    "skipped",
+                    f"not run: only the first {self.limits.max_cells:,} code cells are run",
+                )
+                continue
+            if self.gave_up:
+                self.outcomes[cell.index] = CellOutcome(
+                    cell.index, "skipped", f"not run: {self.gave_up}"
+                )
+                continue
             if cell.index in self.bad_cells:
                 bad = self.bad_cells[cell.index]
                 why = "timed out" if bad.status == "timeout" else "stopped the kernel"
@@ -314,12 +343,15 @@ class Run:
                 continue
             assert self.kernel is not None
             try:
-                reply = self.kernel.execute(cell.source, timeout)
+                reply = self.kernel.execute(cell.source, timeout, time_left=self.remaining)
             except KernelLost as exc:
                 outcome = CellOutcome(cell.index, "killed", str(exc))
                 self.bad_cells[cell.index] = outcome
                 self.outcomes[cell.index] = outcome
+                self._give_up(exc)
                 self._lost()
+                if self.gave_up:
+                    continue  # the cells after it are listed as not run
                 return
             if reply.timed_out:
                 outcome = CellOutcome(cell.index, "timeout", f"took longer than {timeout:g} s")
@@ -358,8 +390,11 @@ class Run:
             )
             assert self.kernel is not None
             try:
-                self.kernel.execute(code, timeout, answers.on_result, answers.on_timeout)
+                self.kernel.execute(
+                    code, timeout, answers.on_result, answers.on_timeout, self.remaining
+                )
             except KernelLost as exc:
+                self._give_up(exc)
                 if answers.pending_timeout is None:
                     self.strikes[name] = self.strikes.get(name, 0) + 1  # a death, not a timeout
                 self._lost()
@@ -484,7 +519,7 @@ def _grade_into(
     result.max_score = exercise_set.points
     result.seed = student_seed(batch_seed, submission.id)
     planned = plan(exercise_set, result.seed)
-    run = Run(sandbox, list(notebook.code_cells))
+    run = Run(sandbox, list(notebook.code_cells), exercise_set.modules)
     try:
         outcomes: dict[str, list[CheckOutcome]] = {n: [] for n in exercise_set.exercises}
         for exercise in exercise_set.exercises.values():
@@ -501,13 +536,40 @@ def _grade_into(
         ExerciseOutcome(n, exercise_set.exercises[n].points, checks)
         for n, checks in outcomes.items()
     ]
-    result.cells = [
-        run.outcomes.get(c.index, CellOutcome(c.index, "skipped", "not run: grading gave up first"))
-        for c in notebook.code_cells
-    ]
+    result.cells = _listed_cells(
+        [
+            run.outcomes.get(
+                c.index, CellOutcome(c.index, "skipped", "not run: grading gave up first")
+            )
+            for c in notebook.code_cells
+        ]
+    )
     result.restarts = max(run.starts - 1, 0)
     if run.gave_up:
         result.message = run.gave_up
+    if len(result.cells) < len(notebook.code_cells):
+        cut = f"the report lists {len(result.cells)} of the notebook's {len(notebook.code_cells):,} code cells (cut)"
+        result.message = f"{result.message}; {cut}" if result.message else cut
+
+
+def _listed_cells(cells: list[CellOutcome]) -> list[CellOutcome]:
+    """All cells, or for a huge notebook the first :data:`MAX_CELLS_LISTED` troubled ones
+    (so that the reports of one submission stay small)."""
+    if len(cells) <= MAX_CELLS_LISTED:
+        return cells
+    troubled = [c for c in cells if c.status != "ok"]
+    return troubled[:MAX_CELLS_LISTED]
+
+
+def _private_paths(
+    sets: dict[str, ExerciseSet], submissions: list[Submission], out: str | Path | None
+) -> list[Path]:
+    """What a kernel must not open: the solutions' folders, the submissions, the reports."""
+    paths = {Path(s.path).resolve().parent for s in sets.values()}
+    paths |= {Path(s.source).resolve() for s in submissions if s.source}
+    if out is not None:
+        paths.add(Path(out).resolve())
+    return sorted(paths)
 
 
 @dataclass
@@ -530,10 +592,21 @@ def grade_all(
     seed: int = 0,
     sandbox_mode: str = "auto",
     progress: Callable[[int, int, Result], None] | None = None,
+    out: str | Path | None = None,
 ) -> Batch:
-    """Grade ``submissions`` with ``jobs`` kernels at a time."""
+    """Grade ``submissions`` with ``jobs`` kernels at a time.
+
+    Raises :class:`~motionlib.grading.kernel.SandboxUnavailable` when no acceptable sandbox
+    starts, or when the ``uid`` sandbox's kernels could open the solutions, a submission or
+    the output folder ``out`` (see :meth:`Sandbox.require_private`).
+    """
     started = time.monotonic()
     sandbox = Sandbox(limits, sandbox_mode)
+    try:
+        sandbox.require_private(_private_paths(sets, submissions, out))
+    except BaseException:
+        sandbox.close()
+        raise
     done = 0
     lock = threading.Lock()
 

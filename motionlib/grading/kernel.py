@@ -29,7 +29,8 @@ from jupyter_client.session import Session
 
 import motionlib
 
-from . import student
+from . import library, privacy, student
+from .clock import Stopwatch, backstop
 
 #: Largest message accepted from a kernel on any socket (bytes); zmq drops larger ones.
 MAX_MESSAGE = 24 << 20
@@ -54,6 +55,9 @@ class Limits:
     output_kb: int = 1024  # printed output of the whole notebook
     startup_timeout: float = 60.0  # for the kernel to answer its first request
     max_restarts: int = 6  # kernel restarts per notebook before giving up
+    max_messages: int = 20_000  # messages taken from the kernels of one notebook
+    max_traffic_mb: int = 64  # bytes of those messages, results included
+    max_cells: int = 1_000  # code cells run (and run again after a restart) per kernel
 
     def rlimits(self) -> dict[str, int]:
         cpu = int(self.notebook_timeout) + 1
@@ -70,17 +74,49 @@ class KernelLost(Exception):
     """The kernel died, hung after an interrupt, or broke a limit; it has been stopped."""
 
 
-class OutputBudget:
-    """Bytes of output a notebook has printed, across kernel restarts."""
+class GiveUp(KernelLost):
+    """The submission used up a budget of the whole notebook: no restart, keep what it earned."""
 
-    def __init__(self, limit: int) -> None:
+
+class SandboxUnavailable(RuntimeError):
+    """No sandbox the grader accepts can start here; the message says what is missing."""
+
+
+class OutputBudget:
+    """Printed output of one kernel run, and messages of all the notebook's kernels.
+
+    ``used`` (printed bytes) restarts with each kernel; ``messages`` and ``traffic`` (every
+    message taken from a kernel, results included) count for the whole notebook, so that the
+    grader's own cost per submission is bounded whatever the kernels do.
+    """
+
+    def __init__(self, limit: int, max_messages: int = 20_000, max_traffic: int = 64 << 20) -> None:
         self.limit = limit
         self.used = 0
+        self.max_messages = max_messages
+        self.max_traffic = max_traffic
+        self.messages = 0
+        self.traffic = 0
 
     def spend(self, amount: int) -> None:
         self.used += amount
         if self.used > self.limit:
             raise KernelLost(f"printed more than {self.limit // 1024} KB of output")
+
+    def receive(self, size: int) -> None:
+        """Count one message of ``size`` bytes; :class:`GiveUp` past either cap."""
+        self.messages += 1
+        self.traffic += size
+        if self.messages > self.max_messages:
+            raise GiveUp(
+                f"the notebook's kernels sent more than {self.max_messages:,} messages; "
+                "grading stopped there"
+            )
+        if self.traffic > self.max_traffic:
+            raise GiveUp(
+                f"the notebook's kernels sent more than {self.max_traffic >> 20} MB; "
+                "grading stopped there"
+            )
 
 
 @dataclass
@@ -132,7 +168,12 @@ def _live_uids() -> set[int]:
 
 
 def _jail_binds() -> list[str]:
-    """What the kernel must read: Python, its packages, motionlib; nothing else of the host."""
+    """What the kernel must read: Python, its packages, motionlib; nothing else of the host.
+
+    Besides the interpreter's prefixes, every ``site-packages`` folder on ``sys.path`` (a
+    virtualenv may add another one with a ``.pth`` file); never the current folder or a
+    checkout on ``sys.path``, which may hold the solutions.
+    """
     package = Path(motionlib.__file__).resolve().parent
     candidates = [
         "/usr",
@@ -146,6 +187,7 @@ def _jail_binds() -> list[str]:
         os.path.realpath(sys.executable),
         str(package),
     ]
+    candidates += [p for p in sys.path if p and Path(p).name in ("site-packages", "dist-packages")]
     binds: list[str] = []
     for path in candidates:
         real = os.path.realpath(path)
@@ -208,47 +250,62 @@ class Launched:
     log: Path
     scratch: Path | None  # uid and plain modes: the kernel's folder, removed at the end
     uid: int | None = None  # jail and uid modes: the kernel's own uid
+    main: int | None = None  # host pid of the kernel's process (its main thread), if known
 
 
 class Sandbox:
-    """Starts kernels in the strongest sandbox this machine allows.
+    """Starts kernels in the strongest sandbox this machine allows, never one that runs them as
+    the grader's root.
 
-    ``jail`` (root with namespaces), ``uid`` (root without them: a separate uid only) or
-    ``plain`` (not root: rlimits only); see :mod:`motionlib.grading.sandbox`. ``auto`` tries
-    them in that order, with a probe kernel for each.
+    ``jail`` (namespaces and a private filesystem: as root, or as a normal user inside a user
+    namespace), ``uid`` (root without namespaces: a separate uid only) or ``plain`` (rlimits
+    only, the grader's own uid; only when asked for by name); see
+    :mod:`motionlib.grading.sandbox`. ``auto`` tries ``jail`` then, as root, ``uid``, with a
+    probe kernel for each, and raises :class:`SandboxUnavailable` when none starts.
     """
 
     HOME = "/home/student"
     IPC = "/ipc"
     MODES = ("auto", "jail", "uid", "plain")
+    #: The kernel's uid inside a user namespace (it is the instructor's own uid outside).
+    USERNS_UID = 1000
 
     def __init__(self, limits: Limits, mode: str = "auto", uid_base: int = UID_BASE) -> None:
         if mode not in self.MODES:
             raise ValueError(f"sandbox mode must be one of {', '.join(self.MODES)}; got {mode!r}.")
         root = os.geteuid() == 0
-        if mode in ("jail", "uid") and not root:
-            raise RuntimeError(f"the {mode} sandbox needs root; use --sandbox plain")
+        if mode == "uid" and not root:
+            raise SandboxUnavailable(
+                "the uid sandbox needs root; use --sandbox jail (a user namespace) or plain"
+            )
         self.limits = limits
+        self.userns = not root  # a normal user's jail lives in a user namespace
         self.scratch = Path(tempfile.mkdtemp(prefix="motionlib-grade-"))
         os.chmod(self.scratch, 0o711)  # kernels of the uid mode may enter their own folder only
         self.uids = UidPool(uid_base)
         self.files = _warm_caches()
-        candidates = {"auto": ["jail", "uid", "plain"] if root else ["plain"]}.get(mode, [mode])
+        self.libraries: dict[tuple[str, ...], Path] = {}
+        self.lock = threading.Lock()
+        candidates = {"auto": ["jail", "uid"] if root else ["jail"]}.get(mode, [mode])
         failures = []
         for candidate in candidates:
             self.mode = candidate
             problem = None if candidate == "plain" else self._probe()
             if problem is None:
                 break
-            failures.append(f"{candidate} sandbox: {problem}")
-            if mode != "auto":
-                self.close()
-                raise RuntimeError(f"the {mode} sandbox does not work here: {problem}")
+            failures.append(f"the {candidate} sandbox cannot start: {problem}")
+        else:
+            self.close()
+            if mode == "auto":
+                raise SandboxUnavailable(_refusal(root, failures))
+            raise SandboxUnavailable(f"the {mode} sandbox does not work here: {problem}")
         notes = {
-            "jail": "",
+            "jail": "in a user namespace: outside the jail the kernel has your uid"
+            if self.userns
+            else "",
             "uid": "separate uid and rlimits, but no private filesystem or network",
             "plain": "rlimits only: the kernel runs as the grader's own user"
-            + ("" if root else " (not root)"),
+            + (" (root!)" if root else ""),
         }
         self.reason = "; ".join([*failures, notes[self.mode]]).strip("; ")
 
@@ -257,25 +314,74 @@ class Sandbox:
 
     def _probe(self) -> str | None:
         """Start a short Python in this mode; None if it works, else what went wrong."""
-        argv = [sys.executable, "-c", "import numpy, ipykernel, motionlib"]
+        argv = [sys.executable, "-c", "import numpy, ipykernel, motionlib.grading"]
         uid, scratch, home, _ = self._prepare()
+        log = self.scratch / f"probe-{secrets.token_hex(4)}.log"
         try:
-            process, line = self._start(argv, {}, home, uid)
-            code = process.wait(timeout=60)
+            process, line = self._start(argv, {}, home, uid, log)
+            code = process.wait(timeout=backstop(self.limits.startup_timeout))
         except Exception as exc:
             return f"{type(exc).__name__}: {exc}"
         finally:
             if scratch is not None:
                 shutil.rmtree(scratch, ignore_errors=True)
+        try:
+            said = log.read_text(errors="replace").strip().splitlines()
+            log.unlink()
+        except OSError:
+            said = []
         if not line.startswith("ready") or code != 0:
-            return f"the probe answered {line!r} and exited with {code}"
+            detail = line.removeprefix("error ") if line.startswith("error") else ""
+            detail = detail or (said[-1][:300] if said else "")
+            return f"{detail or 'no answer'} (exit status {code})"
         return None
+
+    def require_private(self, tops: list[Path]) -> None:
+        """In ``uid`` mode, prove as a kernel's uid that nothing under ``tops`` can be opened
+        (:mod:`motionlib.grading.privacy`); :class:`SandboxUnavailable` naming the path if it
+        can. The other modes do not need it: the jail's kernel does not see the host's files,
+        and ``plain`` is the instructor's own choice."""
+        if self.mode != "uid":
+            return
+        tried = privacy.paths_to_try(tops)
+        if not tried:
+            return
+        uid, scratch, home, _ = self._prepare()
+        assert uid is not None and scratch is not None
+        try:
+            listing = privacy.write_list(Path(home), tried)
+            os.chown(listing, uid, uid)
+            argv = [sys.executable, "-I", "-S", "-c", privacy.PROBE, listing.name]
+            process, _ = self._start(argv, {}, home, uid)
+            code = process.wait(timeout=backstop(self.limits.startup_timeout))
+            answer = Path(home) / "found.txt"
+            if code != 0 or not answer.is_file():
+                raise SandboxUnavailable(
+                    f"the uid sandbox could not prove that its kernels cannot read the "
+                    f"solutions (the probe exited with status {code})"
+                )
+            found = [line for line in answer.read_text().splitlines() if line]
+        finally:
+            kill_uid(uid)
+            shutil.rmtree(scratch, ignore_errors=True)
+        message = privacy.refusal(found, {path: top for _, path, top in tried}, uid)
+        if message:
+            raise SandboxUnavailable(message)
+
+    def library(self, modules: tuple[str, ...]) -> Path:
+        """The filtered copy of motionlib that a kernel allowed ``modules`` sees (jail)."""
+        with self.lock:
+            if modules not in self.libraries:
+                folder = self.scratch / f"library-{len(self.libraries)}"
+                self.libraries[modules] = library.filtered_copy(folder, modules)
+            return self.libraries[modules]
 
     def _prepare(self) -> tuple[int | None, Path | None, str, str]:
         """uid, host folder, home and ipc folder of a new kernel (created outside the jail)."""
-        uid = self.uids.acquire() if self.mode in ("jail", "uid") else None
         if self.mode == "jail":
+            uid = self.USERNS_UID if self.userns else self.uids.acquire()
             return uid, None, self.HOME, self.IPC
+        uid = self.uids.acquire() if self.mode == "uid" else None
         scratch = Path(tempfile.mkdtemp(prefix="kernel-", dir=self.scratch))
         home, ipc = scratch / "home", scratch / "ipc"
         for folder in (home, home / "tmp", ipc):
@@ -290,7 +396,12 @@ class Sandbox:
         return uid, scratch, str(home), str(ipc)
 
     def _config(
-        self, argv: list[str], connection: dict[str, Any], home: str, uid: int | None
+        self,
+        argv: list[str],
+        connection: dict[str, Any],
+        home: str,
+        uid: int | None,
+        modules: tuple[str, ...] | None = None,
     ) -> dict:
         config: dict[str, Any] = {
             "mode": self.mode,
@@ -301,12 +412,15 @@ class Sandbox:
             "ipc": self.IPC,
             "uid": uid,
             "gid": uid,
+            "userns": self.userns,
         }
         if self.mode == "jail":
             root = self.scratch / "root"
             root.mkdir(exist_ok=True)
             config.update(root=str(root), binds=_jail_binds(), env=kernel_env(home, "/tmp"))
             config["files"] = self.files
+            if modules is not None:  # only the allowed parts of motionlib, over the real one
+                config["overlays"] = [[str(self.library(modules)), str(library.PACKAGE)]]
         else:
             config["env"] = kernel_env(home, home + "/tmp")
         if self.mode == "plain":
@@ -320,8 +434,9 @@ class Sandbox:
         home: str,
         uid: int | None,
         log: Path | None = None,
+        modules: tuple[str, ...] | None = None,
     ) -> tuple[subprocess.Popen, str]:
-        config = self._config(argv, connection, home, uid)
+        config = self._config(argv, connection, home, uid, modules)
         fd, path = tempfile.mkstemp(prefix="launch-", suffix=".json", dir=self.scratch)
         with os.fdopen(fd, "w") as file:
             json.dump(config, file)
@@ -338,11 +453,16 @@ class Sandbox:
         finally:
             if log:
                 stderr.close()
-        line = _read_line(process, self.limits.startup_timeout)
+        line = _read_line(process, backstop(self.limits.startup_timeout))
         return process, line
 
-    def launch(self, connection: dict[str, Any]) -> Launched:
-        """Start a kernel whose sockets are described by ``connection`` (ip is a path prefix)."""
+    def launch(self, connection: dict[str, Any], modules: tuple[str, ...] = ()) -> Launched:
+        """Start a kernel whose sockets are described by ``connection`` (ip is a path prefix).
+
+        ``modules`` are the motionlib subpackages the kernel may import (see
+        :mod:`motionlib.grading.library`); ``motionlib.grading`` is always there.
+        """
+        modules = library.allowed(modules)
         log = self.scratch / f"kernel-{secrets.token_hex(4)}.log"
         uid, scratch, home, ipc = self._prepare()
         connection = {**connection, "ip": f"{ipc}/k"}
@@ -354,10 +474,11 @@ class Sandbox:
             if uid is not None:
                 os.chown(connection_file, uid, uid)
         argv = [
-            sys.executable, "-m", "ipykernel_launcher", "-f", connection_file,
+            sys.executable, "-m", "motionlib.grading.restricted", ",".join(modules),
+            "-f", connection_file,
             "--HistoryManager.enabled=False", "--IPKernelApp.log_level=ERROR",
         ]  # fmt: skip
-        process, line = self._start(argv, connection, home, uid, log)
+        process, line = self._start(argv, connection, home, uid, log, modules)
         words = line.split()
         if len(words) != 2 or words[0] != "ready" or not words[1].isdigit():
             _stop(process)
@@ -368,9 +489,92 @@ class Sandbox:
         if self.mode == "jail":
             prefix = f"/proc/{pid}/root{ipc}/k"
             connection_file = f"/proc/{pid}/root{connection_file}"
+            main = _child_of(pid)
         else:
             prefix = connection["ip"]
-        return Launched(process, pid, prefix, connection_file, log, scratch, uid)
+            main = pid
+        return Launched(process, pid, prefix, connection_file, log, scratch, uid, main)
+
+
+def _child_of(pid: int) -> int | None:
+    """The first child of ``pid`` (the jail's kernel, child of its init), if it can be found."""
+    try:
+        with open(f"/proc/{pid}/task/{pid}/children") as file:
+            words = file.read().split()
+        if words:
+            return int(words[0])
+    except (OSError, ValueError):
+        pass
+    for entry in os.scandir("/proc"):
+        if entry.name.isdigit():
+            try:
+                with open(f"/proc/{entry.name}/stat") as file:
+                    fields = file.read().rsplit(")", 1)[1].split()
+                if int(fields[1]) == pid:
+                    return int(entry.name)
+            except (OSError, IndexError, ValueError):
+                pass
+    return None
+
+
+def _capabilities() -> int:
+    """The grader's effective capabilities (a bit mask; 0 if unknown)."""
+    try:
+        with open("/proc/self/status") as file:
+            for line in file:
+                if line.startswith("CapEff:"):
+                    return int(line.split()[1], 16)
+    except (OSError, ValueError):
+        pass
+    return 0
+
+
+def _userns_off() -> str:
+    """Why unprivileged user namespaces are off here, or '' if nothing says they are."""
+    for path, off in (
+        ("/proc/sys/user/max_user_namespaces", "0"),
+        ("/proc/sys/kernel/unprivileged_userns_clone", "0"),
+        ("/proc/sys/kernel/apparmor_restrict_unprivileged_userns", "1"),
+    ):
+        try:
+            if Path(path).read_text().strip() == off:
+                return f"user namespaces are off ({path} is {off})"
+        except OSError:
+            pass
+    return ""
+
+
+def _refusal(root: bool, failures: list[str]) -> str:
+    """Why ``auto`` refuses to grade, and what would make it work."""
+    if root:
+        caps = _capabilities()
+        missing = [
+            name
+            for bit, name in ((21, "CAP_SYS_ADMIN"), (7, "CAP_SETUID"), (6, "CAP_SETGID"))
+            if not caps >> bit & 1
+        ]
+        needs = (
+            f"; the grader lacks {', '.join(missing)} (the jail needs CAP_SYS_ADMIN, the uid "
+            "sandbox CAP_SETUID and CAP_SETGID)"
+            if missing
+            else ""
+        )
+        return (
+            "refusing to grade: no sandbox can keep student code from running as root ("
+            + "; ".join(failures)
+            + needs
+            + "). Give the grader those capabilities (e.g. docker run --cap-add SYS_ADMIN), "
+            "make Python readable by other users for the uid sandbox, or pass --sandbox plain "
+            "to run student code as root knowingly."
+        )
+    off = _userns_off()
+    return (
+        "refusing to grade: the jail (a user namespace) cannot start ("
+        + "; ".join(failures)
+        + (f"; {off}" if off else "")
+        + "). Allow unprivileged user namespaces, grade as root, or pass --sandbox plain to "
+        "run student code as your own user knowingly."
+    )
 
 
 def kill_uid(uid: int) -> None:
@@ -434,18 +638,33 @@ def death_reason(code: int | None, limits: Limits) -> str:
 
 
 class Kernel:
-    """One running kernel of one submission."""
+    """One running kernel of one submission.
 
-    def __init__(self, sandbox: Sandbox, budget: OutputBudget) -> None:
+    Its clocks charge the kernel's own time, not the time a busy machine kept it waiting for a
+    CPU (:mod:`motionlib.grading.clock`).
+    """
+
+    def __init__(
+        self, sandbox: Sandbox, budget: OutputBudget, modules: tuple[str, ...] = ()
+    ) -> None:
         self.sandbox = sandbox
         self.limits = sandbox.limits
         self.budget = budget
+        self.modules = modules
         self.session = Session(key=secrets.token_hex(32).encode(), signature_scheme="hmac-sha256")
         self.session.username = "grader"
         self.context = zmq.Context()
         self.launched: Launched | None = None
         self.sockets: dict[str, zmq.Socket] = {}
         self.monitors: list[zmq.Socket] = []
+        self.life: Stopwatch | None = None
+        self.final_starved = 0.0
+
+    def starved(self) -> float:
+        """Seconds this kernel has waited for a CPU since it started (kept after it stopped)."""
+        if self.launched is None or self.life is None:
+            return self.final_starved
+        return self.life.starved()
 
     def start(self) -> None:
         """Launch the kernel and wait until it answers on its shell and iopub sockets."""
@@ -454,7 +673,8 @@ class Kernel:
             "control_port": 4, "hb_port": 5, "key": self.session.key.decode(),
             "signature_scheme": "hmac-sha256", "kernel_name": "",
         }  # fmt: skip
-        self.launched = self.sandbox.launch(connection)
+        self.launched = self.sandbox.launch(connection, self.modules)
+        self.life = Stopwatch(self.launched.main)
         prefix = self.launched.sockets
         for name, kind, port in (
             ("shell", zmq.DEALER, 1),
@@ -485,12 +705,12 @@ class Kernel:
             pass
 
     def _wait_ready(self) -> None:
-        deadline = time.monotonic() + self.limits.startup_timeout
+        watch = Stopwatch(self.launched.main if self.launched else None)
         replied = heard = False
         next_request = 0.0
         while not (replied and heard):
             now = time.monotonic()
-            if now > deadline:
+            if watch.over(self.limits.startup_timeout):
                 self.kill()
                 raise RuntimeError(
                     f"the kernel did not start within {self.limits.startup_timeout:g} s"
@@ -513,7 +733,11 @@ class Kernel:
             raise KernelLost(death_reason(code, self.limits))
 
     def _receive(self, timeout: float) -> list[tuple[str, dict[str, Any]]]:
-        """Messages waiting on shell and iopub (at most ``timeout`` s of waiting)."""
+        """Messages waiting on shell and iopub (at most ``timeout`` s of waiting).
+
+        Every message counts against the notebook's caps (:meth:`OutputBudget.receive`); past
+        them the kernel is stopped and :class:`GiveUp` raised.
+        """
         events = dict(self.poller.poll(max(0, int(timeout * 1000))))
         if any(monitor in events for monitor in self.monitors):
             # A dying kernel drops its connections too: tell the two apart.
@@ -535,13 +759,19 @@ class Kernel:
                 continue
             for _ in range(1000):  # drain what is there, in bounded steps
                 try:
-                    _, message = self.session.recv(socket, mode=zmq.NOBLOCK)
+                    frames = socket.recv_multipart(zmq.NOBLOCK)
                 except zmq.Again:
                     break
+                try:
+                    self.budget.receive(sum(len(frame) for frame in frames))
+                except GiveUp:
+                    self.kill()
+                    raise
+                try:
+                    _, parts = self.session.feed_identities(frames)
+                    message = self.session.deserialize(parts)
                 except Exception:  # a malformed or unsigned message: ignore it
                     continue
-                if message is None:
-                    break
                 if isinstance(message, dict) and isinstance(message.get("content"), dict):
                     messages.append((name, message))
         return messages
@@ -552,13 +782,17 @@ class Kernel:
         timeout: float,
         on_result: Callable[[Any], bool] | None = None,
         on_timeout: Callable[[], bool] | None = None,
+        time_left: Callable[[], float] | None = None,
     ) -> Reply:
-        """Run ``code``; at most ``timeout`` s without progress, then interrupt, then kill.
+        """Run ``code``; at most ``timeout`` charged seconds without progress, then interrupt,
+        then kill.
 
         ``on_result`` receives each payload the harness publishes (``harness.MIME``) and
         returns True when it was progress (a new case answered), which restarts the clock.
         ``on_timeout`` is told when the grader interrupts, and returns True to give up on the
-        request (the kernel is then killed). Raises :class:`KernelLost`.
+        request (the kernel is then killed). ``time_left`` is what remains of the notebook's
+        time: at 0 the kernel is stopped whatever the progress (:class:`GiveUp`). Raises
+        :class:`KernelLost`.
         """
         if self.launched is None:
             raise KernelLost("the kernel is not running")
@@ -569,7 +803,8 @@ class Kernel:
         msg_id = self.session.send(self.sockets["shell"], "execute_request", content)["header"][
             "msg_id"
         ]
-        deadline = time.monotonic() + timeout
+        watch = Stopwatch(self.launched.main)
+        limit = timeout
         interrupted = False
         timed_out = False
         reply: dict[str, Any] | None = None
@@ -583,7 +818,10 @@ class Kernel:
             now = time.monotonic()
             if reply is not None and now - replied_at > 0.5:
                 break  # the idle status was lost (zmq drops oversized messages): go on
-            if now >= deadline:
+            if time_left is not None and time_left() <= 0:
+                self.kill()
+                raise GiveUp(f"the notebook ran out of time ({self.limits.notebook_timeout:g} s)")
+            if watch.over(limit):
                 if interrupted:
                     self.kill()
                     raise KernelLost(f"did not stop within {GRACE:g} s of an interrupt")
@@ -592,8 +830,9 @@ class Kernel:
                     self.kill()
                     raise KernelLost(f"stopped after repeated calls longer than {timeout:g} s")
                 self.interrupt()
-                deadline = now + GRACE
-            for name, message in self._receive(min(0.2, max(deadline - now, 0))):
+                watch.restart()
+                limit = GRACE
+            for name, message in self._receive(0.1 if interrupted else 0.2):
                 parent = message.get("parent_header") or {}
                 ours = isinstance(parent, dict) and parent.get("msg_id") == msg_id
                 kind = message.get("msg_type")
@@ -609,7 +848,8 @@ class Kernel:
                 if ours and on_result is not None and MIME in data:
                     if on_result(data[MIME]):
                         interrupted = False
-                        deadline = time.monotonic() + timeout
+                        watch.restart()
+                        limit = timeout
                     continue
                 self._spend(kind, body)
                 if ours and kind == "stream" and len(printed) < 65536:
@@ -651,6 +891,8 @@ class Kernel:
 
     def kill(self) -> None:
         """Stop the kernel and everything it started; release its sockets and files."""
+        if self.launched is not None and self.life is not None:
+            self.final_starved = self.life.starved()
         launched, self.launched = self.launched, None
         for socket in self.sockets.values():
             socket.close(linger=0)

@@ -1,7 +1,9 @@
 """Reading notebooks: solutions (trusted, executed here) and submissions (untrusted, only parsed).
 
 A solutions notebook ``solutions/NN_topic.ipynb`` has the notebook metadata
-``{"motionlib": {"exercise_set": "NN_topic", "title": "..."}}`` and cells recognised by tag:
+``{"motionlib": {"exercise_set": "NN_topic", "title": "...", "modules": ["curves"]}}`` (``modules``:
+the motionlib subpackages its graded kernel may import, see :mod:`motionlib.grading.library`;
+default none) and cells recognised by tag:
 
 ============  ==========================================================================
 (untagged)    markdown: the statement; code: kept as it is (``check("name")`` calls, demos)
@@ -28,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import spec
+from . import library, spec
 from .spec import Exercise
 
 #: Largest notebook file read (bytes).
@@ -163,6 +165,7 @@ class ExerciseSet:
     notebook: Notebook
     exercises: dict[str, Exercise]
     references: dict[str, Callable[..., Any]]
+    modules: tuple[str, ...] = ()  # motionlib subpackages the graded kernel may import
 
     @property
     def points(self) -> float:
@@ -193,6 +196,7 @@ def load_set(path: str | Path) -> ExerciseSet:
     title = notebook.metadata.get("title")
     if not isinstance(title, str) or not title:
         raise NotebookError(f"{path.name} needs notebook metadata motionlib.title (a string).")
+    modules = _modules(notebook, path)
     answers = answer_cells(notebook)
     order: list[str] = []
     for cell in answers:
@@ -227,7 +231,26 @@ def load_set(path: str | Path) -> ExerciseSet:
         raise NotebookError(f"{path.name} has answer cells without checks: {missing}.")
     ordered = {n: exercises[n] for n in order}
     references = {n: namespace[n] for n in order}
-    return ExerciseSet(name, title, path, notebook, ordered, references)
+    return ExerciseSet(name, title, path, notebook, ordered, references, modules)
+
+
+def _modules(notebook: Notebook, path: Path) -> tuple[str, ...]:
+    """The notebook's ``modules`` metadata, checked (names, and what those modules import)."""
+    declared = notebook.metadata.get("modules", [])
+    if not isinstance(declared, list) or not all(isinstance(m, str) for m in declared):
+        raise NotebookError(
+            f"{path.name}: metadata motionlib.modules must be a list of names; got {declared!r}."
+        )
+    try:
+        modules = library.allowed(declared)
+    except ValueError as exc:
+        raise NotebookError(f"{path.name}: {exc}") from None
+    for module, needs in library.missing_dependencies(modules).items():
+        raise NotebookError(
+            f"{path.name}: motionlib.{module} imports {', '.join(sorted(needs))}, which "
+            "motionlib.modules does not allow; add them (or do not allow it)."
+        )
+    return modules
 
 
 def _run_cell(cell: Cell, namespace: dict[str, Any], where: str) -> None:

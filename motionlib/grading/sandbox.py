@@ -6,10 +6,15 @@ touched. ``CONFIG`` is a JSON file only the grader can read; the launcher reads 
 
 Two modes, chosen by the grader (:mod:`motionlib.grading.kernel`):
 
-``jail`` (the grader is root)
-    New mount, PID, network, IPC and UTS namespaces. A fresh tmpfs becomes the root of the
+``jail`` (the grader is root, or a normal user where user namespaces are allowed)
+    For a normal user, first a new user namespace in which the grader's uid is mapped to the
+    kernel's uid (``config["uid"]``, 1000) and nothing else exists; its capabilities there let
+    the launcher build the same jail as root's, and none of them survive the kernel's
+    ``execve`` (a uid other than 0, an empty bounding set). Then new mount, PID, network, IPC
+    and UTS namespaces. A fresh tmpfs becomes the root of the
     kernel's world, holding read-only bind mounts of only what Python needs (``/usr``, the
-    interpreter's prefix, the virtualenv, the ``motionlib`` package, a few files of ``/etc`` and
+    interpreter's prefix, the virtualenv, a copy of ``motionlib`` holding only the subpackages
+    the exercise set allows (``config["overlays"]``), a few files of ``/etc`` and
     ``/dev``), a fresh ``/proc``, and small private tmpfs folders: ``/home/student`` (the empty work
     folder), ``/tmp``, ``/dev/shm`` and ``/ipc`` (the kernel's sockets). The solutions, the
     grader's files and other submissions do not exist in that world. The first process of the
@@ -21,7 +26,7 @@ Two modes, chosen by the grader (:mod:`motionlib.grading.kernel`):
     The kernel drops to an unused uid (``no_new_privs``) with its limits, in a work folder only
     that uid can enter, with a scrubbed environment and a new session. It can still read what
     is readable by everyone and use the network: see ``docs/grading.md``.
-``plain`` (no root)
+``plain`` (only when the instructor asks for it)
     rlimits, a temporary work folder, a scrubbed environment and a new session; see
     ``docs/grading.md`` for what this leaves open.
 
@@ -43,6 +48,7 @@ CLONE_NEWUTS = 0x04000000
 CLONE_NEWIPC = 0x08000000
 CLONE_NEWPID = 0x20000000
 CLONE_NEWNET = 0x40000000
+CLONE_NEWUSER = 0x10000000
 MS_RDONLY = 1
 MS_NOSUID = 2
 MS_NODEV = 4
@@ -51,8 +57,22 @@ MS_REMOUNT = 32
 MS_BIND = 4096
 MS_REC = 16384
 MS_PRIVATE = 1 << 18
+MS_NOATIME = 1024
+MS_NODIRATIME = 2048
+MS_RELATIME = 1 << 21
+MS_STRICTATIME = 1 << 24
 PR_SET_PDEATHSIG = 1
+PR_CAPBSET_DROP = 24
 PR_SET_NO_NEW_PRIVS = 38
+#: Flags of a mount that a user namespace may not clear on a bind of it: statvfs bit, mount bit.
+LOCKED = (
+    (os.ST_NOSUID, MS_NOSUID),
+    (os.ST_NODEV, MS_NODEV),
+    (os.ST_NOEXEC, MS_NOEXEC),
+    (os.ST_NOATIME, MS_NOATIME),
+    (os.ST_NODIRATIME, MS_NODIRATIME),
+    (os.ST_RELATIME, MS_RELATIME),
+)
 
 _libc = ctypes.CDLL(None, use_errno=True)
 
@@ -131,14 +151,22 @@ def _ensure(path: str, directory: bool) -> None:
                 pass
 
 
-def _bind(root: str, path: str, device: bool = False) -> None:
-    """Bind ``path`` read-only at the same place under ``root`` (a device node stays usable)."""
-    if not os.path.exists(path):
+def _bind(root: str, path: str, device: bool = False, source: str | None = None) -> None:
+    """Bind ``source`` (default ``path``) read-only at ``path`` under ``root`` (a device node
+    stays usable). The flags of the host's mount are kept: a user namespace may not clear them."""
+    source = source or path
+    if not os.path.exists(source):
         return
     target = root + path
-    _ensure(target, os.path.isdir(path))
-    _mount(path, target, None, MS_BIND | MS_REC)
+    _ensure(target, os.path.isdir(source))
+    _mount(source, target, None, MS_BIND | MS_REC)
     flags = MS_BIND | MS_REMOUNT | MS_NOSUID | (MS_NOEXEC if device else MS_NODEV | MS_RDONLY)
+    host = os.statvfs(source).f_flag
+    for bit, flag in LOCKED:
+        if host & bit:
+            flags |= flag
+    if not flags & (MS_NOATIME | MS_RELATIME):
+        flags |= MS_STRICTATIME  # else the remount would ask for relatime, a change
     _mount(None, target, None, flags)
 
 
@@ -166,6 +194,8 @@ def build_root(config: dict) -> None:
     _tmpfs(root + config["ipc"], 1 << 20, 0o700, uid, gid)
     for path in config["binds"]:
         _bind(root, path)
+    for source, path in config.get("overlays", []):  # after the binds: over what they hold
+        _bind(root, path, source=source)
     for name in ("null", "zero", "random", "urandom"):
         _bind(root, "/dev/" + name, device=True)
     for name, target in (("fd", "/proc/self/fd"), ("stdin", "/proc/self/fd/0")):
@@ -204,7 +234,9 @@ def _exec_kernel(config: dict) -> None:
     """In the kernel's process: drop privileges, set limits, exec the kernel. Never returns."""
     try:
         os.setsid()
-        os.setgroups([])
+        if not config.get("userns"):  # a user namespace has denied setgroups: none to drop
+            os.setgroups([])
+        _drop_bounding_set()
         os.setresgid(config["gid"], config["gid"], config["gid"])
         os.setresuid(config["uid"], config["uid"], config["uid"])
         _prctl(PR_SET_NO_NEW_PRIVS, 1)
@@ -219,6 +251,29 @@ def _exec_kernel(config: dict) -> None:
     except BaseException as exc:
         os.write(2, f"sandbox: cannot start the kernel: {exc}\n".encode())
     os._exit(127)
+
+
+def _drop_bounding_set() -> None:
+    """No capability can ever come back to this process or its children (even by exec)."""
+    for capability in range(64):
+        if _libc.prctl(PR_CAPBSET_DROP, ctypes.c_ulong(capability), 0, 0, 0) != 0:
+            if ctypes.get_errno() == 22:  # EINVAL: past the last capability of this kernel
+                break
+            raise OSError(ctypes.get_errno(), "cannot drop the capabilities")
+
+
+def _write(path: str, text: str) -> None:
+    with open(path, "w") as file:
+        file.write(text)
+
+
+def enter_user_namespace(uid: int, gid: int) -> None:
+    """A new user namespace where the caller's uid and gid are ``uid`` and ``gid``, alone."""
+    outer_uid, outer_gid = os.getuid(), os.getgid()
+    _check(_libc.unshare(CLONE_NEWUSER), "unshare (user namespace)")
+    _write("/proc/self/setgroups", "deny")
+    _write("/proc/self/uid_map", f"{uid} {outer_uid} 1\n")
+    _write("/proc/self/gid_map", f"{gid} {outer_gid} 1\n")
 
 
 def _init(config: dict, report: int) -> None:
@@ -268,6 +323,8 @@ def run_jail(config: dict) -> int:
     """The outer launcher: new namespaces, fork ``init``, report, wait for it."""
     flags = CLONE_NEWNS | CLONE_NEWPID | CLONE_NEWNET | CLONE_NEWIPC | CLONE_NEWUTS
     try:
+        if config.get("userns"):
+            enter_user_namespace(config["uid"], config["gid"])
         _check(_libc.unshare(flags), "unshare")
         _mount(None, "/", None, MS_REC | MS_PRIVATE)
     except OSError as exc:
