@@ -170,9 +170,13 @@ def _bind(root: str, path: str, device: bool = False, source: str | None = None)
     _mount(None, target, None, flags)
 
 
-def _tmpfs(target: str, size: int, mode: int, uid: int = 0, gid: int = 0) -> None:
+def _tmpfs(target: str, size: int, mode: int, uid: int | None = 0, gid: int | None = 0) -> None:
+    """A tmpfs at ``target``; owned by ``uid`` (None: by the caller, as in a user namespace,
+    where uid 0 does not exist)."""
     os.makedirs(target, mode=0o755, exist_ok=True)
-    options = f"size={size},mode={mode:o},uid={uid},gid={gid}"
+    options = f"size={size},mode={mode:o}"
+    if uid is not None:
+        options += f",uid={uid},gid={gid}"
     _mount("tmpfs", target, "tmpfs", MS_NOSUID | MS_NODEV, options)
 
 
@@ -180,7 +184,8 @@ def build_root(config: dict) -> None:
     """Make the kernel's filesystem under ``config["root"]`` (run inside the new namespaces)."""
     root, uid, gid = config["root"], config["uid"], config["gid"]
     disk = config["limits"]["disk"]
-    _tmpfs(root, 8 << 20, 0o755)
+    owner = None if config.get("userns") else 0  # the jail's root: no uid 0 in a user namespace
+    _tmpfs(root, 8 << 20, 0o755, owner, owner)
     for top in ("bin", "lib", "lib32", "lib64", "libx32", "sbin"):
         host = "/" + top
         if os.path.islink(host):
@@ -189,7 +194,7 @@ def build_root(config: dict) -> None:
             _bind(root, host)
     # The private folders first, the binds after: a virtualenv or package that lives under /tmp
     # (a CI checkout in /tmp, say) must stay visible through the kernel's own /tmp.
-    _tmpfs(root + "/tmp", disk, 0o1777)
+    _tmpfs(root + "/tmp", disk, 0o1777, owner, owner)
     _tmpfs(root + config["home"], disk, 0o700, uid, gid)
     _tmpfs(root + config["ipc"], 1 << 20, 0o700, uid, gid)
     for path in config["binds"]:
@@ -202,7 +207,7 @@ def build_root(config: dict) -> None:
         os.symlink(target, f"{root}/dev/{name}")
     os.symlink("/proc/self/fd/1", f"{root}/dev/stdout")
     os.symlink("/proc/self/fd/2", f"{root}/dev/stderr")
-    _tmpfs(root + "/dev/shm", 16 << 20, 0o1777)
+    _tmpfs(root + "/dev/shm", 16 << 20, 0o1777, owner, owner)
     os.makedirs(root + "/proc", mode=0o555)
     _mount("proc", root + "/proc", "proc", MS_NOSUID | MS_NODEV | MS_NOEXEC)
     os.makedirs(root + "/etc", mode=0o755, exist_ok=True)
