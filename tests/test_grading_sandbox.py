@@ -259,9 +259,11 @@ def test_a_flood_of_small_messages_stops_the_kernel_and_keeps_the_points_so_far(
 
 @pytest.mark.slow
 def test_a_notebook_of_120000_cells_gets_small_reports(tmp_path):
-    nb = make_corpus.notebook()
-    nb.cells += [nbformat.v4.new_code_cell("1") for _ in range(120_000)]
-    path = write(nb, tmp_path, "many_cells")
+    nb = json.loads(nbformat.writes(make_corpus.notebook()))
+    cell = {"cell_type": "code", "execution_count": None, "metadata": {}, "outputs": []}
+    nb["cells"] += [{**cell, "source": "1"} for _ in range(120_000)]  # nbformat: minutes
+    path = tmp_path / "many_cells.ipynb"
+    path.write_text(json.dumps(nb))
     limits = Limits(call_timeout=5.0, notebook_timeout=120.0)
     batch = grade_all(collect([path]), load_sets(DEMO), limits, jobs=1)
     result = batch.results[0]
@@ -276,3 +278,53 @@ def test_a_notebook_of_120000_cells_gets_small_reports(tmp_path):
     machine = out / "grading.json"
     assert machine.stat().st_size < 100_000
     assert "(cut)" in json.loads(machine.read_text())["submissions"][0]["message"]
+
+
+# ---------------------------------------------------------------- 6. a busy machine costs nothing
+
+SOLUTIONS = Path(__file__).resolve().parent.parent / "solutions"
+
+
+@pytest.mark.slow
+def test_the_solutions_keep_full_marks_beside_two_busy_processes():
+    """Two processes that never sleep share the two cores with the grader's two kernels."""
+    sets = load_sets(SOLUTIONS)
+    assert len(sets) == 5
+    busy = [subprocess.Popen(["sh", "-c", "while :; do :; done"]) for _ in range(2)]
+    try:
+        limits = Limits(call_timeout=5.0, notebook_timeout=60.0)
+        batch = grade_all(collect([SOLUTIONS]), sets, limits, jobs=2)
+    finally:
+        for process in busy:
+            process.kill()
+            process.wait()
+    assert sorted(r.exercise_set for r in batch.results) == sorted(sets)
+    for result in batch.results:
+        assert result.status == "graded", result.message
+        assert result.score == result.max_score, said(result)
+
+
+@pytest.mark.slow
+def test_an_answer_that_needs_cpu_keeps_its_points_on_a_crowded_cpu(tmp_path):
+    """lerp burns 0.4 s of CPU per call, a third of its 1.2 s limit; its kernel shares one CPU
+    with three busy processes, so each call takes about 1.6 s of wall-clock time."""
+    burn = "import time\nstart = time.process_time()\nwhile time.process_time() - start < 0.4:\n    pass"
+    path = write(make_corpus.notebook({"lerp": make_corpus.body("lerp", burn)}), tmp_path, "cpu")
+    before = os.sched_getaffinity(0)
+    cpu = min(before)
+    busy = []
+    try:
+        os.sched_setaffinity(0, {cpu})  # the kernel inherits it
+        for _ in range(3):
+            busy.append(subprocess.Popen(["sh", "-c", "while :; do :; done"]))
+            os.sched_setaffinity(busy[-1].pid, {cpu})
+        limits = Limits(call_timeout=1.2, notebook_timeout=60.0)
+        result = grade_all(collect([path]), load_sets(DEMO), limits, jobs=1).results[0]
+    finally:
+        os.sched_setaffinity(0, before)
+        for process in busy:
+            process.kill()
+            process.wait()
+    assert scores(result) == {"lerp": 5, "hermite_point": 4, "axis_angle_quaternion": 4}, said(
+        result
+    )
