@@ -1,12 +1,15 @@
 """The ``motionlib`` command: release, validate and grade exercise sets.
 
     motionlib release    [--solutions DIR] [--out DIR] [--bundle ZIP]
-    motionlib validate   [--solutions DIR] [--jobs N]
-    motionlib grade      SUBMISSION... --out DIR [--solutions DIR] [--jobs N] [--timeout S] [--seed S]
-    motionlib gradescope --out autograder.zip [--solutions DIR] [--seed S]
+    motionlib validate   [--solutions DIR] [--jobs N] [--seeds N]
+    motionlib grade      SUBMISSION... --out DIR [--roster CSV] [--solutions DIR] [--jobs N]
+                         [--timeout S] [--seed S]
+    motionlib gradescope [--set NN_topic] [--out ZIP_OR_DIR] [--solutions DIR] [--seed S]
 
 Exit status: 0 when the command did its work (``grade``: every submission was graded, even
-with zero points), 1 when it could not (broken solutions, a grader error), 2 for bad usage.
+with zero points), 1 when it could not (broken solutions, a grader error, a folder it cannot
+write), 2 for bad usage. Whenever it exits non-zero it says why on stderr, and where to read
+more (``grading.json`` in the output folder, or the log of an internal error).
 """
 
 from __future__ import annotations
@@ -78,6 +81,10 @@ def _parser() -> argparse.ArgumentParser:
 
     validate = commands.add_parser("validate", help="prove every exercise set sound")
     validate.add_argument("--solutions", type=Path, default=Path("solutions"))
+    validate.add_argument(
+        "--seeds", type=_positive(int), default=500,
+        help="student ids the reference is graded under, in process (500)",
+    )  # fmt: skip
     _add_limits(validate)
 
     grade = commands.add_parser("grade", help="grade notebooks, folders or zip files")
@@ -87,10 +94,23 @@ def _parser() -> argparse.ArgumentParser:
     grade.add_argument(
         "--seed", type=int, default=0, help="batch seed of the hidden inputs (recorded; 0)"
     )
+    grade.add_argument(
+        "--roster", type=Path, help="CSV of student ids: one grades.csv row per student, "
+        "'missing' for those who handed in nothing",
+    )  # fmt: skip
     _add_limits(grade)
 
-    gradescope = commands.add_parser("gradescope", help="build a Gradescope autograder zip")
-    gradescope.add_argument("--out", type=Path, default=Path("autograder.zip"))
+    gradescope = commands.add_parser(
+        "gradescope", help="build Gradescope autograder zips (one per exercise set)"
+    )
+    gradescope.add_argument(
+        "--set", dest="exercise_set", metavar="NN_topic",
+        help="the one exercise set of the bundle (default: every set, one bundle each)",
+    )  # fmt: skip
+    gradescope.add_argument(
+        "--out", type=Path, help="the zip (with --set; default autograder-NN_topic.zip) or "
+        "the folder of the zips (default dist/gradescope)",
+    )  # fmt: skip
     gradescope.add_argument("--solutions", type=Path, default=Path("solutions"))
     gradescope.add_argument("--seed", type=int, default=0, help="batch seed of the hidden inputs")
     return parser
@@ -118,47 +138,111 @@ def _progress(done: int, total: int, result) -> None:
     )
 
 
+def _fail(command: str, reason: str, status: int = 1) -> int:
+    print(f"motionlib {command}: {reason}", file=sys.stderr, flush=True)
+    return status
+
+
+def _writable(folder: Path) -> str | None:
+    """Why the reports cannot be written into ``folder``, or None when they can."""
+    probe = folder / ".motionlib-write-test"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        return f"cannot write the reports to {folder} ({exc.strerror or exc})"
+    return None
+
+
 def _grade(args: argparse.Namespace) -> int:
     from .grading.grader import grade_all
     from .grading.notebook import load_sets
     from .grading.reports import summary_line, write_reports
+    from .grading.roster import read_roster
     from .grading.submissions import collect
 
     sets = load_sets(args.solutions)
     if not sets:
-        print(f"motionlib grade: no NN_*.ipynb exercise sets in {args.solutions}", file=sys.stderr)
-        return 1
+        return _fail("grade", f"no NN_*.ipynb exercise sets in {args.solutions}")
+    roster = None
+    if args.roster is not None:
+        try:
+            roster = read_roster(args.roster)
+        except ValueError as exc:
+            return _fail("grade", str(exc), 2)
     try:
         submissions = collect(args.submissions)
     except ValueError as exc:
-        print(f"motionlib grade: {exc}", file=sys.stderr)
-        return 2
+        return _fail("grade", str(exc), 2)
     if not submissions:
-        print("motionlib grade: no notebooks found in the submissions given", file=sys.stderr)
-        return 2
+        return _fail("grade", "no files found in the submissions given", 2)
+    problem = _writable(args.out)
+    if problem:
+        return _fail("grade", f"{problem}; nothing was graded")
     batch = grade_all(
         submissions, sets, _limits(args), args.jobs, args.seed, args.sandbox, _progress
     )
-    write_reports(batch, args.out)
-    print(summary_line(batch.results))
+    try:
+        write_reports(batch, args.out, roster)
+    except OSError as exc:
+        return _fail("grade", f"cannot write the reports to {args.out} ({exc.strerror or exc})")
+    summary = summary_line(batch.results)
+    if roster is not None:
+        handed_in = {r.id for r in batch.results}
+        from .grading.roster import owner
+
+        owners = {owner(i, roster) for i in handed_in}
+        summary += f"; roster of {len(roster)}: {sum(s not in owners for s in roster)} missing"
+    print(summary)
     print(f"reports in {args.out} (sandbox: {batch.sandbox}, seed {batch.seed})")
-    return 1 if any(r.status == "error" for r in batch.results) else 0
+    errors = [r for r in batch.results if r.status == "error"]
+    if errors:
+        lines = [f"{len(errors)} of {len(batch.results)} submissions could not be graded "
+                 "because of a grader error (not the students' fault):"]  # fmt: skip
+        lines += [f"  {r.id}: {r.message.splitlines()[0] if r.message else 'no message'}"
+                  for r in errors[:10]]  # fmt: skip
+        lines.append(f"  details of each in {args.out / 'grading.json'}")
+        return _fail("grade", "\n".join(lines))
+    return 0
 
 
 def _validate(args: argparse.Namespace) -> int:
     from .grading.validate import validate
 
-    report = validate(args.solutions, _limits(args), args.jobs, args.sandbox)
+    report = validate(args.solutions, _limits(args), args.jobs, args.sandbox, args.seeds)
     print(report.text())
-    return 0 if report.ok else 1
+    if not report.ok:
+        return _fail("validate", "the exercise sets are not sound (the problems are listed above)")
+    return 0
 
 
 def _gradescope(args: argparse.Namespace) -> int:
-    from .grading.gradescope import build_autograder
+    from .grading.gradescope import build_autograders
 
-    path = build_autograder(args.solutions, args.out, seed=args.seed)
-    print(f"wrote {path}")
+    try:
+        paths = build_autograders(args.solutions, args.out, args.exercise_set, seed=args.seed)
+    except ValueError as exc:
+        return _fail("gradescope", str(exc), 2)
+    for path in paths:
+        print(f"wrote {path}")
     return 0
+
+
+def _crash(command: str, exc: BaseException) -> int:
+    """An error the command did not foresee: one line of reason, the traceback in a log."""
+    import tempfile
+    import traceback
+
+    text = "".join(traceback.format_exception(exc))
+    try:
+        handle, name = tempfile.mkstemp(prefix=f"motionlib-{command}-", suffix=".log")
+        with open(handle, "w") as log:
+            log.write(text)
+        where = f"the traceback is in {name}"
+    except OSError:
+        where = "traceback:\n" + text
+    return _fail(command, f"internal error: {type(exc).__name__}: {exc}; {where}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -175,11 +259,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return handlers[args.command](args)
     except NotebookError as exc:
-        print(f"motionlib {args.command}: {exc}", file=sys.stderr)
-        return 1
+        return _fail(args.command, str(exc))
     except KeyboardInterrupt:
-        print(f"motionlib {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return _fail(args.command, "interrupted", 130)
+    except Exception as exc:
+        return _crash(args.command, exc)
 
 
 if __name__ == "__main__":

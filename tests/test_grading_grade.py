@@ -49,9 +49,15 @@ def test_collect_reads_notebooks_folders_and_zips(tmp_path):
         archive.writestr("notes.txt", "not a notebook")
     (tmp_path / "dave.ipynb").write_text("{}")
     found = collect([tmp_path / "class", tmp_path / "more.zip", tmp_path / "dave.ipynb"])
-    assert [s.id for s in found] == ["class/alice/hw", "class/bob/hw", "carol", "dave"]
-    assert all(s.data == b"{}" and s.error is None for s in found)
+    # a zip's notebooks keep its name; its other files get a row saying they are not graded
+    assert [s.id for s in found] == [
+        "class/alice/hw", "class/bob/hw", "more/carol", "more/notes.txt", "dave"
+    ]  # fmt: skip
+    notebooks = [s for s in found if s.kind != "not a notebook"]
+    assert [s.id for s in notebooks] == ["class/alice/hw", "class/bob/hw", "more/carol", "dave"]
+    assert all(s.data == b"{}" and s.error is None for s in notebooks)
     assert found[2].source.endswith("more.zip:carol.ipynb")
+    assert found[3].kind == "not a notebook" and found[3].data is None
 
 
 def test_collect_reports_bad_inputs_without_stopping(tmp_path):

@@ -9,8 +9,18 @@ from pathlib import Path
 import nbformat
 import pytest
 
+from motionlib.grading import values
+from motionlib.grading.grader import judge, plan, student_seed
 from motionlib.grading.kernel import Limits
-from motionlib.grading.validate import validate
+from motionlib.grading.notebook import load_sets
+from motionlib.grading.validate import (
+    STUDENTS,
+    SetReport,
+    check_automatic_mutants,
+    check_seeds,
+    seed_ids,
+    validate,
+)
 
 DEMO = Path(__file__).parent / "grading" / "demo" / "solutions"
 FAST = Limits(call_timeout=5.0, notebook_timeout=60.0)
@@ -38,6 +48,60 @@ def variant(folder: Path, name: str, answer: str = SOLUTION, mutants: str = "[to
     nbformat.write(nb, folder / f"{name}.ipynb")
 
 
+def with_checks(folder: Path, name: str, checks: str) -> None:
+    """A copy of the demo set 01_more named ``name`` whose checks cell is ``checks``."""
+    variant(folder, name)
+    path = folder / f"{name}.ipynb"
+    nb = nbformat.read(path, as_version=4)
+    cell = next(c for c in nb.cells if "checks" in c.metadata.get("tags", []))
+    cell.source = checks
+    nbformat.write(nb, path)
+
+
+CHECKS = """from motionlib.grading.spec import case, exercise, generated
+
+
+def random_times(rng):
+    return dict(t=rng.uniform(size=8))
+
+
+def too_steep(t):
+    t = np.asarray(t, dtype=float)
+    return 3 * t**2 - t**3
+
+
+{extra}
+
+exercise(
+    "smoothstep",
+    public=[case("starts at 0", dict(t=0.0)), case("half way", dict(t=0.5))],
+    hidden=[generated("random times", random_times, count=5, points=2), {hidden}],
+    mutants=[too_steep],{library}
+)
+"""
+
+# A property a correct answer fails for about one student id in a hundred (like set 04's
+# "banks without flipping" did): it holds except where a drawn time is within 2.5e-4 of 1.
+FLAKY = CHECKS.format(
+    extra="""def never_near_one(inputs, result):
+    if np.max(inputs["t"]) > 1 - 2.5e-4:
+        return "a time too close to 1"
+    return None
+""",
+    hidden='generated("bounded", random_times, count=5, property=never_near_one)',
+    library="",
+)
+# A property that zeros and the echoed times satisfy: it earns them a hidden point.
+LOOSE = CHECKS.format(
+    extra="""def in_unit_interval(inputs, result):
+    result = np.asarray(result, dtype=float)
+    return None if np.all((0 <= result) & (result <= 1)) else "a value outside [0, 1]"
+""",
+    hidden='generated("stays in [0, 1]", random_times, count=5, property=in_unit_interval)',
+    library="",
+)
+
+
 def test_the_demo_sets_are_sound():
     report = validate(DEMO, FAST)
     assert report.ok, report.text()
@@ -46,6 +110,72 @@ def test_the_demo_sets_are_sound():
     assert "the solutions get full marks (13/13, sandbox jail)" in text
     assert 'the untouched exercises get 0, every case "not implemented yet"' in text
     assert "each of the 4 hidden checks fails a mutant" in text
+    # the reference under 500 student seeds, and the automatic mutants, per set
+    assert text.count("the reference gets full marks on the hidden checks for each of 500") == 2
+    assert "automatic mutants caught: 12 of 12" in text  # 00_demo: 4 hidden checks x 3
+    assert "automatic mutants caught: 3 of 3" in text  # 01_more
+
+
+def test_a_property_that_fails_the_reference_for_a_few_students_is_caught(tmp_path):
+    with_checks(tmp_path, "06_flaky", FLAKY)
+    (exercise_set,) = load_sets(tmp_path).values()
+    # the three pseudo-students of the mutant check do not meet it ...
+    for student in STUDENTS:
+        planned = plan(exercise_set, student_seed(0, student))
+        assert all(judge(p, [(values.dumps(e), None) for e in p.expected]).score == p.check.points
+                   for p in planned)  # fmt: skip
+    # ... 500 student ids do, and each failing id is counted
+    report = SetReport("06_flaky")
+    check_seeds(exercise_set, report)
+    (problem,) = report.problems
+    assert "the reference loses points on hidden check 'bounded' of smoothstep" in problem
+    assert "of 500 student ids" in problem and "a time too close to 1" in problem
+    failing = int(problem.split(" for ")[1].split(" of ")[0])
+    assert 1 <= failing <= 25  # about 1 in 100 (0.5 %..5 %), not every id
+    assert seed_ids()[0] == "Jane Doe" and len(set(seed_ids())) == 500
+
+
+def test_constants_and_echoes_earning_a_hidden_point_are_reported(tmp_path):
+    with_checks(tmp_path, "07_loose", LOOSE)
+    (exercise_set,) = load_sets(tmp_path).values()
+    report = SetReport("07_loose")
+    check_automatic_mutants(exercise_set, report)
+    text = "\n".join(report.problems)
+    assert (
+        "hidden check 'stays in [0, 1]' of smoothstep gives 1/1 points to an answer that "
+        "returns zeros of the expected shape" in text
+    )
+    assert "returns the first argument (t) unchanged" in text
+    assert "the first public expected value" not in text  # a scalar where 8 values are due
+    assert len(report.problems) == 2
+    assert "automatic mutants caught: 4 of 6" in report.notes[-1]
+
+
+def test_the_demo_property_once_let_a_constant_quaternion_earn_its_point(tmp_path):
+    """The demo's "unit length" property accepted any unit quaternion (the issue's example);
+    it now also asks for the vector part along the axis. The old property is caught."""
+    nb = nbformat.read(DEMO / "00_demo.ipynb", as_version=4)
+    cell = next(c for c in nb.cells if "def is_unit" in c.source)
+    start = cell.source.index("def is_unit")
+    end = cell.source.index("def full_angle")
+    cell.source = (
+        cell.source[:start]
+        + (
+            "def is_unit(inputs, result):\n"
+            "    norm = float(np.linalg.norm(np.asarray(result, dtype=float)))\n"
+            "    return None if abs(norm - 1) < 1e-9 else 'not unit'\n\n\n"
+        )
+        + cell.source[end:]
+    )
+    nbformat.write(nb, tmp_path / "00_demo.ipynb")
+    exercise_set = load_sets(tmp_path)["00_demo"]
+    report = SetReport("00_demo")
+    check_automatic_mutants(exercise_set, report)
+    assert report.problems == [
+        "hidden check 'unit length' of axis_angle_quaternion gives 1/1 points to an answer that "
+        "returns the first public expected value, always (5 of 5 cases pass for validate-1): "
+        "constants and echoes must earn no hidden point"
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -66,6 +196,8 @@ def broken(tmp_path_factory):
         "    if np.all(np.asarray(t) == 0):\n        return 0.0\n    ### BEGIN SOLUTION",
     )
     variant(folder, "05_leaky", answer=leaky)
+    with_checks(folder, "06_flaky", FLAKY)
+    with_checks(folder, "07_loose", LOOSE)
     return folder, validate(folder, FAST)
 
 
@@ -78,7 +210,14 @@ def test_validate_names_each_unsound_set(broken):
         "03_unproved": False,
         "04_noisy": False,
         "05_leaky": False,
+        "06_flaky": False,
+        "07_loose": False,
     }
+    text = report.text()
+    assert "06_flaky: NOT SOUND" in text and "of 500 student ids" in text
+    assert (
+        "07_loose: NOT SOUND" in text and "constants and echoes must earn no hidden point" in text
+    )
 
 
 def test_a_hidden_check_that_no_mutant_fails_is_reported(broken):
@@ -121,3 +260,36 @@ def test_the_course_exercise_sets_are_sound():
     root = Path(__file__).resolve().parent.parent
     report = validate(root / "solutions")
     assert report.ok, report.text()
+
+
+LIBRARY = """
+    library="from motionlib.curves.bezier import bernstein\\nb = bernstein(3, t)\\nreturn b[..., 2] + b[..., 3]","""
+ANSWERING = """
+    library="t = np.asarray(t, dtype=float)\\nreturn 3 * t**2 - 2 * t**3","""
+
+
+@pytest.fixture(scope="module")
+def library_sets(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("library")
+    hidden = 'generated("more times", random_times, count=3)'
+    # smoothstep is 3 t^2 - 2 t^3 = B_2,3(t) + B_3,3(t): motionlib.curves answers it
+    with_checks(folder, "08_library", CHECKS.format(extra="", hidden=hidden, library=LIBRARY))
+    # a "library" answer that does not need the library at all: it must be caught earning
+    with_checks(folder, "09_answering", CHECKS.format(extra="", hidden=hidden, library=ANSWERING))
+    return validate(folder, FAST)
+
+
+def test_a_library_answer_is_graded_in_the_sandbox_and_earns_nothing(library_sets):
+    """Needs the sandbox's `modules` (INTERFACES.md part 2): the set declares none, so the
+    graded kernel cannot import motionlib.curves and the library answer earns 0."""
+    report = next(s for s in library_sets.sets if s.name == "08_library")
+    assert report.ok, library_sets.text()
+    assert "library answers earn 0 points: smoothstep" in report.notes
+
+
+def test_a_library_answer_that_earns_points_is_reported(library_sets):
+    report = next(s for s in library_sets.sets if s.name == "09_answering")
+    assert report.problems == [
+        "an answer of smoothstep that calls motionlib's own implementation earns 5/5 points: "
+        "the graded kernel must not reach the library's answer (declare fewer modules)"
+    ]

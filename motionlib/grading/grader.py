@@ -112,7 +112,7 @@ class Result:
 
     id: str
     source: str
-    status: str  # "graded", "unreadable", "unknown set", "error"
+    status: str  # "graded", "unreadable", "unknown set", "error", or a Submission.kind
     message: str = ""
     exercise_set: str | None = None
     title: str = ""
@@ -462,6 +462,9 @@ def _grade_into(
     sandbox: Sandbox,
     batch_seed: int,
 ) -> None:
+    if submission.kind:  # a row for a file that is not graded (not a notebook, a duplicate)
+        result.status, result.message = submission.kind, f"{submission.source} {submission.error}."
+        return
     if submission.data is None:
         result.status, result.message = "unreadable", f"{submission.source} {submission.error}."
         return

@@ -25,6 +25,8 @@ from typing import Any
 import motionlib
 
 from .grader import Batch, CheckOutcome, Result
+from .redact import student_summary
+from .roster import roster_rows
 from .student import points_text
 
 
@@ -67,7 +69,7 @@ def feedback(result: Result) -> str:
         ]
         for check in exercise.checks:
             kind = "hidden" if check.hidden else "public"
-            verdict = "passed" if check.status == "passed" else _clean(check.summary)
+            verdict = "passed" if check.status == "passed" else _clean(student_summary(check))
             points = f"{points_text(check.score)} / {points_text(check.points)}"
             lines.append(f"| {_clean(check.name)} | {kind} | {points} | {verdict} |")
         hints = [c for c in exercise.checks if c.status != "passed" and c.hint]
@@ -84,7 +86,7 @@ def feedback(result: Result) -> str:
 
 
 def _test(result: Result, exercise: str, check: CheckOutcome) -> dict[str, Any]:
-    output = "passed" if check.status == "passed" else check.summary
+    output = "passed" if check.status == "passed" else student_summary(check)
     if check.status != "passed" and check.hint:
         output += f"\nHint: {check.hint}"
     return {
@@ -118,28 +120,43 @@ def gradescope(result: Result) -> dict[str, Any]:
     }
 
 
+#: First characters that make a spreadsheet read a cell as a formula (or hide its start).
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
+def spreadsheet_safe(text: str) -> str:
+    """``text`` as a CSV cell that a spreadsheet shows as text, never runs as a formula.
+
+    A cell beginning with ``=``, ``+``, ``-``, ``@``, a tab or a carriage return gets a leading
+    apostrophe, as OWASP's "CSV injection" advice says; other text is unchanged.
+    """
+    return f"'{text}" if text.startswith(FORMULA_STARTS) else text
+
+
 def gradebook(results: list[Result]) -> str:
-    """``grades.csv``: one row per student, a column per exercise (of every set graded)."""
+    """``grades.csv``: one row per student, a column per exercise (of every set graded).
+
+    Every cell passes through :func:`spreadsheet_safe` (ids and sets come from file names).
+    """
     columns: list[str] = []
     for result in results:
         for exercise in result.exercises:
             if exercise.name not in columns:
                 columns.append(exercise.name)
     buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
+    writer = csv.writer(buffer, lineterminator="\r\n")  # RFC 4180; a CR in a cell is quoted
     writer.writerow(["student", "exercise_set", "status", *columns, "total", "max_total"])
     for result in results:
         scores = {e.name: points_text(e.score) for e in result.exercises}
-        writer.writerow(
-            [
-                result.id,
-                result.exercise_set or "",
-                result.status,
-                *(scores.get(c, "") for c in columns),
-                points_text(result.score),
-                points_text(result.max_score),
-            ]
-        )
+        row = [
+            result.id,
+            result.exercise_set or "",
+            result.status,
+            *(scores.get(c, "") for c in columns),
+            points_text(result.score),
+            points_text(result.max_score),
+        ]
+        writer.writerow([spreadsheet_safe(cell) for cell in row])
     return buffer.getvalue()
 
 
@@ -214,8 +231,12 @@ def summary_line(results: list[Result]) -> str:
     return text
 
 
-def write_reports(batch: Batch, out: str | Path) -> list[Path]:
-    """Write every report of ``batch`` into ``out``; returns the files written."""
+def write_reports(batch: Batch, out: str | Path, roster: list[str] | None = None) -> list[Path]:
+    """Write every report of ``batch`` into ``out``; returns the files written.
+
+    With a ``roster`` (student ids), ``grades.csv`` has one row per roster student
+    (:func:`motionlib.grading.roster.roster_rows`), ``missing`` for those who handed in nothing.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
@@ -232,8 +253,16 @@ def write_reports(batch: Batch, out: str | Path) -> list[Path]:
             json.dumps(gradescope(result), indent=1) + "\n", encoding="utf-8"
         )
         written += [folder / "feedback.md", folder / "results.json"]
-    (out / "grades.csv").write_text(gradebook(batch.results), encoding="utf-8")
+    rows = batch.results if roster is None else roster_rows(batch.results, roster)
+    (out / "grades.csv").write_text(gradebook(rows), encoding="utf-8")
+    machine = machine_report(batch)
+    if roster is not None:
+        machine["roster"] = {
+            "students": len(roster),
+            "missing": [r.id for r in rows if r.status == "missing"],
+            "not_on_roster": [r.id for r in rows[len(roster) :]],
+        }
     (out / "grading.json").write_text(
-        json.dumps(machine_report(batch), indent=1, default=str) + "\n", encoding="utf-8"
+        json.dumps(machine, indent=1, default=str) + "\n", encoding="utf-8"
     )
     return [*written, out / "grades.csv", out / "grading.json"]

@@ -8,7 +8,16 @@ For every ``solutions/NN_topic.ipynb``:
    "not implemented yet";
 3. every hidden check can fail: for each one, some mutant (a deliberately wrong answer declared
    with ``mutants=``) loses points on it, for each of a few students' inputs;
-4. the reference answers are deterministic: the same seed gives the same expected values.
+4. the reference answers are deterministic: the same seed gives the same expected values;
+5. the reference gets full marks for every student id: graded here, in process, against itself
+   through the same comparisons and properties, with the hidden inputs of :data:`SEEDS`
+   student ids (a property that a correct answer fails for 1 id in 100 is caught);
+6. constants and echoes earn no hidden point: three automatic mutants per exercise (the first
+   public case's expected value, always; the first argument, unchanged; zeros shaped like the
+   expected value) earn 0 on every hidden check, for each pseudo-student;
+7. the library does not answer the exercise: an exercise declared with ``library=`` (the body
+   of an answer that calls motionlib's own implementation) is graded with that answer by the
+   real grader, in the real sandbox, and must earn 0 points.
 
 Mutants are the instructor's code and run here, in the grader's process, through the same
 comparison as students' results.
@@ -16,22 +25,41 @@ comparison as students' results.
 
 from __future__ import annotations
 
+import inspect
+import json
+import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from . import values
 from .calling import call
-from .grader import Result, grade_all, judge, plan, student_seed
+from .grader import (
+    GraderError,
+    Planned,
+    Result,
+    _reference,
+    grade_all,
+    judge,
+    plan,
+    student_seed,
+)
 from .kernel import Limits
 from .notebook import ExerciseSet, NotebookError, load_sets
 from .release import exercise_notebook
+from .spec import Exercise, case_seed
 from .student import points_text
 from .submissions import Submission
 
 #: Pseudo-students whose hidden inputs each mutant is tried on.
 STUDENTS = ("validate-1", "validate-2", "validate-3")
+#: Student ids whose hidden inputs the reference is graded on, at least (point 5).
+SEEDS = 500
+#: Ids that once found a flaky check, always among those tried.
+KNOWN_IDS = ("Jane Doe",)
 
 
 @dataclass
@@ -139,6 +167,217 @@ def check_determinism(exercise_set: ExerciseSet, report: SetReport) -> None:
         report.notes.append("the reference answers are deterministic")
 
 
+# ------------------------------------------------------------------ 5. every student id
+
+
+def _hidden_plan(exercise_set: ExerciseSet, seed: int, fixed: bool) -> list[Planned]:
+    """The hidden checks of one student (``fixed``: also those on fixed inputs)."""
+    planned = []
+    for exercise in exercise_set.exercises.values():
+        reference = exercise_set.references[exercise.name]
+        for check in exercise.hidden:
+            if not check.is_generated and not fixed:
+                continue  # the same inputs for every student: tried once
+            check_seed = case_seed(seed, exercise.name, check.name)
+            inputs = check.cases(check_seed)
+            expected = [_reference(reference, exercise, check, i) for i in inputs]
+            used = check_seed if check.is_generated else None
+            planned.append(Planned(exercise, check, True, used, inputs, expected))
+    return planned
+
+
+def seed_ids(count: int = SEEDS) -> list[str]:
+    """The ``count`` student ids the reference is graded under: the known ones, then more."""
+    return [*KNOWN_IDS, *(f"student-{i:04d}" for i in range(max(count - len(KNOWN_IDS), 0)))]
+
+
+def check_seeds(exercise_set: ExerciseSet, report: SetReport, count: int = SEEDS) -> None:
+    """The reference earns every hidden point under ``count`` student ids (batch seed 0).
+
+    Each id's hidden inputs are drawn as the grader draws them, the reference's own results are
+    the answers, and :func:`~motionlib.grading.grader.judge` compares them with themselves or
+    runs the property: a case the reference fails, or raises on, is a defect of the check.
+    """
+    ids = seed_ids(count)
+    lost: dict[tuple[str, str], list[tuple[str, str]]] = {}
+    for number, ident in enumerate(ids):
+        seed = student_seed(0, ident)
+        try:
+            planned_all = _hidden_plan(exercise_set, seed, fixed=number == 0)
+        except GraderError as exc:
+            lost.setdefault(("", str(exc)), []).append((ident, str(exc)))
+            continue
+        for planned in planned_all:
+            answers = [(values.dumps(e), None) for e in planned.expected]
+            outcome = judge(planned, answers)
+            if outcome.score < outcome.points:
+                key = (planned.exercise.name, planned.check.name)
+                lost.setdefault(key, []).append((ident, outcome.summary))
+    for (exercise, check), where in lost.items():
+        examples = ", ".join(repr(ident) for ident, _ in where[:3])
+        if not exercise:
+            report.problems.append(
+                f"for {len(where)} of {len(ids)} student ids (e.g. {examples}) {check}"
+            )
+            continue
+        report.problems.append(
+            f"the reference loses points on hidden check {check!r} of {exercise} for "
+            f"{len(where)} of {len(ids)} student ids (e.g. {examples}): {where[0][1]}"
+        )
+    if not lost:
+        report.notes.append(
+            f"the reference gets full marks on the hidden checks for each of {len(ids)} "
+            "student seeds tried"
+        )
+
+
+# ------------------------------------------------------------------ 6. constants and echoes
+
+
+def _zeros(value: Any) -> Any:
+    """Zeros shaped like ``value``: arrays, numbers and booleans, inside lists and dicts."""
+    if isinstance(value, np.ndarray):
+        return np.zeros_like(value)
+    if isinstance(value, bool):
+        return False
+    if isinstance(value, (int, float, complex)):
+        return type(value)(0)
+    if isinstance(value, (list, tuple)):
+        return type(value)(_zeros(v) for v in value)
+    if isinstance(value, dict):
+        return {k: _zeros(v) for k, v in value.items()}
+    return value
+
+
+Answers = list[tuple["str | None", "str | None"]]
+
+
+def _encoded(result: Any) -> tuple[str | None, str | None]:
+    try:
+        return values.dumps(result), None
+    except Exception as exc:
+        return None, f"cannot be encoded ({exc})"
+
+
+def automatic_answers(
+    exercise_set: ExerciseSet, exercise: Exercise
+) -> dict[str, Callable[[Planned], Answers]]:
+    """The automatic mutants of ``exercise``, each as its answers to a planned check.
+
+    ``"the first public expected value, always"`` returns the expected value of the first
+    public case (of the first hidden one when there is no public check) whatever it is given;
+    ``"the first argument (name) unchanged"`` echoes the reference's first parameter;
+    ``"zeros of the expected shape"`` returns zeros shaped like each case's expected value.
+    """
+    reference = exercise_set.references[exercise.name]
+    first_check = (exercise.public or exercise.hidden)[0]
+    constant = _reference(reference, exercise, first_check, first_check.cases()[0])
+    parameters = list(inspect.signature(reference).parameters)
+    mutants: dict[str, Callable[[Planned], Answers]] = {
+        "the first public expected value, always": lambda p: [_encoded(constant)] * len(p.inputs),
+        "zeros of the expected shape": lambda p: [_encoded(_zeros(e)) for e in p.expected],
+    }
+    if parameters:
+        first = parameters[0]
+        mutants[f"the first argument ({first}) unchanged"] = lambda p: [
+            _encoded(inputs.get(first)) for inputs in p.inputs
+        ]
+    return mutants
+
+
+def check_automatic_mutants(exercise_set: ExerciseSet, report: SetReport) -> None:
+    """Every hidden check gives 0 points to each automatic mutant, for every pseudo-student."""
+    plans = {student: plan(exercise_set, student_seed(0, student)) for student in STUDENTS}
+    tried = caught = 0
+    for exercise in exercise_set.exercises.values():
+        if not exercise.hidden:
+            continue
+        mutants = automatic_answers(exercise_set, exercise)
+        for check in exercise.hidden:
+            for label, answers in mutants.items():
+                tried += 1
+                earned = []
+                for student, planned_all in plans.items():
+                    planned = next(
+                        p for p in planned_all if p.exercise is exercise and p.check is check
+                    )
+                    outcome = judge(planned, answers(planned))
+                    if outcome.score > 0:
+                        earned.append((student, outcome))
+                if not earned:
+                    caught += 1
+                    continue
+                student, outcome = earned[0]
+                report.problems.append(
+                    f"hidden check {check.name!r} of {exercise.name} gives "
+                    f"{points_text(outcome.score)}/{points_text(outcome.points)} points to an "
+                    f"answer that returns {label} ({outcome.passed} of {outcome.cases} cases "
+                    f"pass for {student}): constants and echoes must earn no hidden point"
+                )
+    if tried:
+        report.notes.append(
+            f"automatic mutants caught: {caught} of {tried} (a constant, the first argument "
+            "and zeros, on each hidden check)"
+        )
+
+
+# ------------------------------------------------------------------ 7. the library's answers
+
+
+def library_notebook(exercise_set: ExerciseSet, exercise: Exercise, body: str) -> bytes:
+    """The released notebook with a last cell defining ``exercise`` as ``body`` (library call)."""
+    reference = exercise_set.references[exercise.name]
+    signature = inspect.signature(reference)
+    plain = signature.replace(
+        parameters=[p.replace(annotation=p.empty) for p in signature.parameters.values()],
+        return_annotation=signature.empty,
+    )
+    source = f"def {exercise.name}{plain}:\n" + textwrap.indent(textwrap.dedent(body), "    ")
+    notebook = json.loads(exercise_notebook(exercise_set))
+    notebook["cells"].append(
+        {"cell_type": "code", "execution_count": None, "metadata": {}, "outputs": [],
+         "source": source}
+    )  # fmt: skip
+    return json.dumps(notebook).encode()
+
+
+def library_submissions(exercise_set: ExerciseSet) -> list[Submission]:
+    """One submission per exercise declared with ``library=``: its answer calls motionlib."""
+    found = []
+    for exercise in exercise_set.exercises.values():
+        body = getattr(exercise, "library", None)
+        if body:
+            data = library_notebook(exercise_set, exercise, body)
+            label = f"{exercise_set.name}/library/{exercise.name}"
+            found.append(Submission(label, f"library answer of {exercise.name}", data))
+    return found
+
+
+def check_library(exercise_set: ExerciseSet, results: list[Result], report: SetReport) -> None:
+    """Each library answer earns 0 points on its exercise in the real grader's sandbox."""
+    prefix = f"{exercise_set.name}/library/"
+    clean = []
+    for result in (r for r in results if r.id.startswith(prefix)):
+        name = result.id[len(prefix) :]
+        if result.status != "graded":
+            report.problems.append(
+                f"the library answer of {name} was not graded: {result.status} {result.message}"
+            )
+            continue
+        earned = next((e for e in result.exercises if e.name == name), None)
+        if earned is None or earned.score > 0:
+            score = points_text(earned.score) if earned else "?"
+            report.problems.append(
+                f"an answer of {name} that calls motionlib's own implementation earns "
+                f"{score}/{points_text(exercise_set.exercises[name].points)} points: the graded "
+                "kernel must not reach the library's answer (declare fewer modules)"
+            )
+        else:
+            clean.append(name)
+    if clean:
+        report.notes.append(f"library answers earn 0 points: {', '.join(clean)}")
+
+
 def _grade(results: list[Result], label: str) -> Result:
     return next(r for r in results if r.id == label)
 
@@ -148,6 +387,7 @@ def validate(
     limits: Limits | None = None,
     jobs: int = 2,
     sandbox_mode: str = "auto",
+    seeds: int = SEEDS,
 ) -> Report:
     """Validate every exercise set in ``solutions`` (see the module docstring)."""
     try:
@@ -165,6 +405,8 @@ def validate(
                 f"{name}/exercises", f"released {name}", exercise_notebook(exercise_set).encode()
             )
         )
+    for exercise_set in sets.values():
+        submissions += library_submissions(exercise_set)
     batch = grade_all(submissions, sets, limits, jobs=jobs, seed=0, sandbox_mode=sandbox_mode)
     reports = []
     for name, exercise_set in sets.items():
@@ -207,5 +449,8 @@ def validate(
                 )
         check_determinism(exercise_set, report)
         check_mutants(exercise_set, report)
+        check_seeds(exercise_set, report, seeds)
+        check_automatic_mutants(exercise_set, report)
+        check_library(exercise_set, batch.results, report)
         reports.append(report)
     return Report(reports)
