@@ -1,4 +1,6 @@
-"""The Gradescope bundle, and its run_autograder run locally against a folder laid out like /autograder."""
+"""The Gradescope bundle, and its setup.sh and run_autograder run locally against a folder laid
+out as Gradescope's autograder specification says: the zip extracted into ROOT/source, setup.sh
+run there, run_autograder copied to ROOT/run_autograder, the upload in ROOT/submission."""
 
 from __future__ import annotations
 
@@ -25,7 +27,8 @@ CORPUS = HERE / "corpus"
 def bundle(tmp_path_factory):
     path = tmp_path_factory.mktemp("bundle") / "autograder.zip"
     done = subprocess.run(
-        [sys.executable, "-m", "motionlib.cli", "gradescope", "--out", str(path), "--solutions", str(DEMO)],
+        [sys.executable, "-m", "motionlib.cli", "gradescope", "--set", "00_demo", "--out", str(path),
+         "--solutions", str(DEMO)],
         capture_output=True, text=True, timeout=120,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
@@ -38,21 +41,25 @@ def test_the_bundle_holds_the_entry_points_the_package_and_the_solutions(bundle)
         modes = {info.filename: info.external_attr >> 16 for info in archive.infolist()}
         run = archive.read("run_autograder").decode()
         setup = archive.read("setup.sh").decode()
-    assert {"setup.sh", "run_autograder", "source/motionlib-autograder.json"} <= names
-    assert {"source/solutions/00_demo.ipynb", "source/solutions/01_more.ipynb"} <= names
-    assert {"source/package/pyproject.toml", "source/package/motionlib/grading/sandbox.py"} <= names
+    # at the zip's root, as Gradescope extracts it into /autograder/source
+    assert {"setup.sh", "run_autograder", "motionlib-autograder.json"} <= names
+    assert "solutions/00_demo.ipynb" in names and "solutions/01_more.ipynb" not in names
+    assert {"package/pyproject.toml", "package/motionlib/grading/sandbox.py"} <= names
+    assert not [n for n in names if n.startswith("source/")]
     assert not [n for n in names if "__pycache__" in n or n.endswith(".pyc")]
     assert modes["run_autograder"] & stat.S_IXUSR and modes["setup.sh"] & stat.S_IXUSR
-    assert "pip install --quiet /autograder/source/package" in setup
+    assert 'pip install --quiet "$SOURCE/package"' in setup
     assert "motionlib.grading.gradescope run" in run
-    assert bundle.read_bytes() == bundle_bytes(DEMO)  # deterministic
+    assert bundle.read_bytes() == bundle_bytes(DEMO, exercise_set="00_demo")  # deterministic
 
 
 def autograder_root(bundle: Path, base: Path, notebooks: dict[str, Path]) -> Path:
-    """A folder laid out like /autograder: source/ from the bundle, one submission."""
+    """A folder laid out like /autograder: the bundle in source/, run_autograder copied beside
+    it, the upload in submission/ (setup.sh is not run: the venv is the test's Python)."""
     root = base / "autograder"
     with zipfile.ZipFile(bundle) as archive:
-        archive.extractall(root)
+        archive.extractall(root / "source")
+    shutil.copy(root / "source" / "run_autograder", root / "run_autograder")
     os.chmod(root / "run_autograder", 0o755)
     (root / "submission").mkdir()
     for name, path in notebooks.items():
@@ -81,7 +88,7 @@ def test_run_autograder_writes_results_json(bundle, tmp_path):
     done, results = run_autograder(root)
     assert done.returncode == 0, done.stderr
     assert results["score"] == 7
-    assert results["output_format"] == "md" and "Score: 7 / 13" in results["output"]
+    assert results["output_format"] == "md" and "public checks 5 / 6" in results["output"]
     assert results["extra_data"]["sandbox"] == "jail"
     tests = results["tests"]
     assert sum(t["max_score"] for t in tests) == 13 and sum(t["score"] for t in tests) == 7
@@ -92,6 +99,15 @@ def test_run_autograder_writes_results_json(bundle, tmp_path):
     assert failed["status"] == "failed" and "raised TypeError" in failed["output"]
     assert "Hint: Use u[:, np.newaxis]" in failed["output"]
     assert stat.S_IMODE((root / "source").stat().st_mode) == 0o700  # private before grading
+    # hidden checks: only after grades are published; the top-level output names none of them
+    hidden = [t for t in tests if t["visibility"] == "after_published"]
+    assert {t["name"] for t in hidden} >= {
+        "lerp: random 3-D segments",
+        "axis_angle_quaternion: unit length",
+    }
+    for t in hidden:
+        assert t["name"].split(": ", 1)[1] not in results["output"]
+    assert "Hidden checks worth 7 more points" in results["output"]
 
 
 def test_run_autograder_with_hostile_and_missing_submissions(bundle, tmp_path):
@@ -102,7 +118,7 @@ def test_run_autograder_with_hostile_and_missing_submissions(bundle, tmp_path):
     empty = autograder_root(bundle, tmp_path / "b", {})
     done, results = run_autograder(empty)
     assert done.returncode == 0 and results["score"] == 0
-    assert "No notebook (.ipynb) was found" in results["output"]
+    assert "No notebook of 00_demo was found" in results["output"]
 
 
 def test_two_students_get_different_hidden_inputs(bundle, tmp_path):
@@ -172,3 +188,134 @@ def test_uid_sandbox_without_namespaces_cannot_read_the_solutions(bundle, tmp_pa
     assert done.returncode == 0 and results["extra_data"]["sandbox"] == "plain"
     lerp_tests = [t for t in results["tests"] if t["name"].startswith("lerp:")]
     assert all(t["score"] == 0 for t in lerp_tests) and "got dtype <U" in json.dumps(lerp_tests)
+
+
+def test_one_bundle_grades_one_set_whatever_is_uploaded(bundle, tmp_path):
+    """Two copies of a full solution, another set's notebook and a PDF: 13 of 13, never more,
+    and every file not graded is named."""
+    more = HERE / "demo" / "solutions" / "01_more.ipynb"
+    uploads = {
+        "copy1.ipynb": CORPUS / "good.ipynb",
+        "00_demo.ipynb": CORPUS / "good.ipynb",
+        "more.ipynb": more,
+        "notes.pdf": CORPUS / "invalid_json.txt",
+    }
+    root = autograder_root(bundle, tmp_path, uploads)
+    done, results = run_autograder(root)
+    assert done.returncode == 0, done.stderr
+    assert results["score"] == 13 and sum(t["score"] for t in results["tests"]) == 13
+    assert sum(t["max_score"] for t in results["tests"]) == 13
+    output = results["output"]
+    assert "Files not graded" in output and "Graded: `00_demo.ipynb`" in output
+    assert "`copy1.ipynb`: another notebook of 00_demo; only one is graded" in output
+    assert "`more.ipynb`: not a notebook of 00_demo" in output
+    assert "`notes.pdf`: not a notebook" in output
+    assert sorted(results["extra_data"]["not_graded"]) == ["copy1.ipynb", "more.ipynb", "notes.pdf"]
+
+
+def test_gradescope_command_writes_one_bundle_per_set(tmp_path):
+    command = [sys.executable, "-m", "motionlib.cli", "gradescope", "--solutions", str(DEMO)]
+    done = subprocess.run([*command, "--out", str(tmp_path / "zips")], capture_output=True,
+                          text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in (tmp_path / "zips").iterdir()) == [
+        "autograder-00_demo.zip", "autograder-01_more.zip"
+    ]  # fmt: skip
+    with zipfile.ZipFile(tmp_path / "zips" / "autograder-01_more.zip") as archive:
+        config = json.loads(archive.read("motionlib-autograder.json"))
+        assert config["set"] == "01_more" and "solutions/00_demo.ipynb" not in archive.namelist()
+    one = subprocess.run([*command, "--out", str(tmp_path / "a.zip")], capture_output=True,
+                         text=True, timeout=120)  # fmt: skip
+    assert one.returncode == 2 and "a bundle grades one exercise set" in one.stderr
+    wrong = subprocess.run([*command, "--set", "07_nothing"], capture_output=True, text=True,
+                           timeout=120, cwd=tmp_path)  # fmt: skip
+    assert wrong.returncode == 2 and "no exercise set 07_nothing" in wrong.stderr
+
+
+# ---------------------------------------------------------------- failures are explained
+
+
+def test_run_autograder_says_why_it_fails(bundle, tmp_path):
+    # the solutions are missing from the bundle
+    root = autograder_root(bundle, tmp_path / "a", {"hw.ipynb": CORPUS / "good.ipynb"})
+    (root / "source" / "solutions" / "00_demo.ipynb").unlink()
+    done, results = run_autograder(root)
+    assert done.returncode == 1
+    assert "run_autograder: the autograder failed" in done.stderr and "00_demo" in done.stderr
+    log = root / "results" / "motionlib-autograder.log"
+    assert f"the traceback is in {log}" in done.stderr and "Traceback" in log.read_text()
+    assert "tell your instructor" in results["output"]
+    # the results folder cannot be written (a file stands where it should be)
+    root = autograder_root(bundle, tmp_path / "b", {"hw.ipynb": CORPUS / "good.ipynb"})
+    (root / "results").write_text("not a folder")
+    env = {**os.environ, "MOTIONLIB_AUTOGRADER_ROOT": str(root),
+           "MOTIONLIB_AUTOGRADER_PYTHON": sys.executable}  # fmt: skip
+    done = subprocess.run(["bash", str(root / "run_autograder")], capture_output=True, text=True,
+                          env=env, timeout=300)  # fmt: skip
+    assert done.returncode == 1 and "run_autograder: cannot write" in done.stderr
+    # no Python: setup.sh did not run
+    env["MOTIONLIB_AUTOGRADER_PYTHON"] = str(tmp_path / "no-python")
+    (root / "results").unlink()
+    done = subprocess.run(["bash", str(root / "run_autograder")], capture_output=True, text=True,
+                          env=env, timeout=60)  # fmt: skip
+    assert done.returncode == 1 and "did setup.sh run and succeed?" in done.stderr
+    assert "not installed" in json.loads((root / "results" / "results.json").read_text())["output"]
+
+
+def test_run_autograder_says_why_a_grader_step_crashed(bundle, tmp_path):
+    root = autograder_root(bundle, tmp_path, {"hw.ipynb": CORPUS / "good.ipynb"})
+    path = root / "source" / "solutions" / "00_demo.ipynb"
+    nb = json.loads(path.read_text())
+    for cell in nb["cells"]:  # the reference of lerp raises on the hidden inputs
+        if cell["metadata"].get("motionlib", {}).get("exercise") == "lerp":
+            source = "".join(cell["source"])
+            cell["source"] = source.replace(
+                "### BEGIN SOLUTION",
+                "### BEGIN SOLUTION\n    if np.ndim(u) == 1 and len(u) == 4:\n"
+                "        raise RuntimeError('broken reference')",
+                1,
+            )
+    path.write_text(json.dumps(nb))
+    done, results = run_autograder(root)
+    assert done.returncode == 1
+    assert "grader error" in done.stderr and "broken reference" in done.stderr
+    assert "tell your instructor" in results["output"]
+    assert "broken reference" not in json.dumps(results)  # the reference's words stay inside
+
+
+@pytest.mark.slow
+def test_the_documented_layout_end_to_end(bundle):
+    """Gradescope's own steps: extract into ROOT/source, run setup.sh there as root (a fresh
+    venv, pip from the package index), copy run_autograder to ROOT, grade an upload."""
+    base = Path(tempfile.mkdtemp(prefix="motionlib-gradescope-"))
+    os.chmod(base, 0o755)  # like /: the kernel's uid may pass through to the venv
+    root = base / "autograder"
+    try:
+        with zipfile.ZipFile(bundle) as archive:
+            archive.extractall(root / "source")
+        for name in ("setup.sh", "run_autograder"):
+            os.chmod(root / "source" / name, 0o755)
+        env = {**os.environ, "MOTIONLIB_AUTOGRADER_ROOT": str(root)}
+        env.pop("VIRTUAL_ENV", None)
+        env["MOTIONLIB_SETUP_PYTHON"] = (
+            "/usr/bin/python3" if Path("/usr/bin/python3").exists() else "python3"
+        )
+        setup = subprocess.run(["bash", "./setup.sh"], cwd=root / "source", capture_output=True,
+                               text=True, env=env, timeout=1500)  # fmt: skip
+        assert setup.returncode == 0, setup.stdout + setup.stderr
+        assert "grading 00_demo" in setup.stdout
+        assert stat.S_IMODE((root / "source").stat().st_mode) & 0o077 == 0  # root's alone
+        shutil.copy(root / "source" / "run_autograder", root / "run_autograder")
+        (root / "submission").mkdir()
+        shutil.copy(CORPUS / "partial.ipynb", root / "submission" / "00_demo.ipynb")
+        metadata = {"users": [{"email": "ada@example.edu"}]}
+        (root / "submission_metadata.json").write_text(json.dumps(metadata))
+        run_env = {k: v for k, v in env.items() if not k.startswith("MOTIONLIB_SETUP")}
+        done = subprocess.run(["bash", str(root / "run_autograder")], cwd=root, capture_output=True,
+                              text=True, env=run_env, timeout=600)  # fmt: skip
+        assert done.returncode == 0, done.stderr
+        results = json.loads((root / "results" / "results.json").read_text())
+        assert results["score"] == 7 and results["extra_data"]["exercise_set"] == "00_demo"
+        assert results["extra_data"]["sandbox"] in ("jail", "uid")
+    finally:
+        shutil.rmtree(base, ignore_errors=True)

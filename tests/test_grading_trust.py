@@ -13,6 +13,7 @@ import sys
 import zipfile
 from pathlib import Path
 
+import nbformat
 import pytest
 
 from motionlib.grading import grader, reports
@@ -239,3 +240,59 @@ def test_feedback_and_results_never_show_a_failed_hidden_checks_values():
         assert "expected 0.25, got 0.5" in text  # public checks keep their values
     machine_check = reports.asdict(_hidden([secret]))
     assert secret in machine_check["messages"]  # the instructor's grading.json keeps it
+
+
+# ---------------------------------------------------------------- 13.3 every failure explained
+
+
+def test_grade_says_why_when_the_solutions_are_missing(tmp_path):
+    done = motionlib("grade", CORPUS / "good.ipynb", "--out", tmp_path / "out",
+                     "--solutions", tmp_path / "nowhere")  # fmt: skip
+    assert done.returncode == 1
+    assert "motionlib grade:" in done.stderr and "nowhere does not exist" in done.stderr
+
+
+def test_grade_says_why_when_it_cannot_write_the_reports(tmp_path):
+    (tmp_path / "taken").write_text("a file where the output folder should be")
+    done = motionlib("grade", CORPUS / "good.ipynb", "--out", tmp_path / "taken",
+                     "--solutions", DEMO)  # fmt: skip
+    assert done.returncode == 1
+    assert f"cannot write the reports to {tmp_path / 'taken'}" in done.stderr
+    assert "nothing was graded" in done.stderr and "[1/1]" not in done.stderr  # before grading
+
+
+def test_grade_says_why_a_grader_step_failed(tmp_path):
+    solutions = tmp_path / "solutions"
+    solutions.mkdir()
+    nb = nbformat.read(DEMO / "01_more.ipynb", as_version=4)
+    answer = next(c for c in nb.cells if "answer" in c.metadata.get("tags", []))
+    answer.source = answer.source.replace(
+        "### BEGIN SOLUTION", "### BEGIN SOLUTION\n    if np.ndim(t) == 1:\n"
+        "        raise RuntimeError('the reference broke')"
+    )  # fmt: skip
+    nbformat.write(nb, solutions / "01_more.ipynb")
+    out = tmp_path / "out"
+    done = motionlib("grade", DEMO / "01_more.ipynb", "--out", out, "--solutions", solutions)
+    assert done.returncode == 1
+    assert "1 of 1 submissions could not be graded because of a grader error" in done.stderr
+    assert "the reference broke" in done.stderr and str(out / "grading.json") in done.stderr
+
+
+def test_grade_says_why_when_it_crashes(tmp_path, monkeypatch, capsys):
+    from motionlib import cli
+    from motionlib.grading import grader as grader_module
+
+    def crash(*args, **kwargs):
+        raise RuntimeError("a bug in a grader step")
+
+    monkeypatch.setattr(grader_module, "grade_all", crash)
+    status = cli.main(["grade", str(CORPUS / "good.ipynb"), "--out", str(tmp_path / "out"),
+                       "--solutions", str(DEMO)])  # fmt: skip
+    err = capsys.readouterr().err
+    assert status == 1
+    assert "motionlib grade: internal error: RuntimeError: a bug in a grader step" in err
+    log = Path(err.split("the traceback is in ")[1].split()[0])
+    try:
+        assert "Traceback" in log.read_text() and "crash" in log.read_text()
+    finally:
+        log.unlink()

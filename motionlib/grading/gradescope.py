@@ -354,8 +354,12 @@ def results_for(root: Path, sandbox: str = "auto") -> tuple[dict[str, Any], bool
         "student_seeds": {result.id: student_seed(config["seed"], result.id)},
         "not_graded": [name for name, _ in others],
     }
-    if result.status == "error":
+    if result.status == "error":  # the instructor reads why; the student, that it is not theirs
         print(f"run_autograder: grader error on {result.id}: {result.message}", file=sys.stderr)
+        combined["output"] = (
+            "The autograder could not grade this submission (an error of the grader, not of "
+            "your work); tell your instructor."
+        )
     return combined, result.status != "error"
 
 

@@ -50,7 +50,7 @@ from .grader import (
 from .kernel import Limits
 from .notebook import ExerciseSet, NotebookError, load_sets
 from .release import exercise_notebook
-from .spec import Exercise, case_seed
+from .spec import Check, Exercise, case_seed
 from .student import points_text
 from .submissions import Submission
 
@@ -170,14 +170,30 @@ def check_determinism(exercise_set: ExerciseSet, report: SetReport) -> None:
 # ------------------------------------------------------------------ 5. every student id
 
 
-def _hidden_plan(exercise_set: ExerciseSet, seed: int, fixed: bool) -> list[Planned]:
-    """The hidden checks of one student (``fixed``: also those on fixed inputs)."""
+def _raises(reference: Callable[..., Any], check: Check, seed: int) -> str | None:
+    """Why ``reference`` fails on some case of the compare-based ``check`` drawn with ``seed``.
+
+    The reference compared with itself always agrees, so for a check without a property only
+    an exception of the reference can lose a point: the inputs are drawn exactly as
+    :meth:`~motionlib.grading.spec.Check.cases` draws them (same generator, same ``rng``
+    sequence), without the codec's round trip, which dominates the cost and changes no value.
+    """
+    rng = np.random.default_rng(seed)
+    for _ in range(check.count):
+        _, error = call(reference, check.generator(rng))
+        if error is not None:
+            return f"the reference raises on one of its cases: {error}"
+    return None
+
+
+def _hidden_property_plan(exercise_set: ExerciseSet, seed: int, fixed: bool) -> list[Planned]:
+    """The hidden property checks of one student (``fixed``: also those on fixed inputs)."""
     planned = []
     for exercise in exercise_set.exercises.values():
         reference = exercise_set.references[exercise.name]
         for check in exercise.hidden:
-            if not check.is_generated and not fixed:
-                continue  # the same inputs for every student: tried once
+            if check.property is None or not (check.is_generated or fixed):
+                continue  # fixed inputs are the same for every student: tried once
             check_seed = case_seed(seed, exercise.name, check.name)
             inputs = check.cases(check_seed)
             expected = [_reference(reference, exercise, check, i) for i in inputs]
@@ -200,10 +216,21 @@ def check_seeds(exercise_set: ExerciseSet, report: SetReport, count: int = SEEDS
     """
     ids = seed_ids(count)
     lost: dict[tuple[str, str], list[tuple[str, str]]] = {}
+    compared = [
+        (exercise, check)
+        for exercise in exercise_set.exercises.values()
+        for check in exercise.hidden
+        if check.property is None and check.is_generated
+    ]
     for number, ident in enumerate(ids):
         seed = student_seed(0, ident)
+        for exercise, check in compared:
+            reference = exercise_set.references[exercise.name]
+            error = _raises(reference, check, case_seed(seed, exercise.name, check.name))
+            if error is not None:
+                lost.setdefault((exercise.name, check.name), []).append((ident, error))
         try:
-            planned_all = _hidden_plan(exercise_set, seed, fixed=number == 0)
+            planned_all = _hidden_property_plan(exercise_set, seed, fixed=number == 0)
         except GraderError as exc:
             lost.setdefault(("", str(exc)), []).append((ident, str(exc)))
             continue
