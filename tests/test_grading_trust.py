@@ -97,6 +97,8 @@ def test_rows_of_files_that_are_not_graded_say_why(tmp_path):
     (result,) = batch.results
     assert result.status == "not a notebook" and "notes.txt is not a notebook" in result.message
     assert result.max_score == 0 and not result.exercises
+    assert reports.summary_line(batch.results).startswith("graded 0, failed to run 0, ")
+    assert "1 file not graded (not notebooks" in reports.summary_line(batch.results)
 
 
 def test_read_roster_takes_the_id_column_or_the_first(tmp_path):

@@ -202,14 +202,20 @@ def machine_report(batch: Batch) -> dict[str, Any]:
     }
 
 
+#: Rows of files that are not submissions to grade (see :class:`~.submissions.Submission`).
+NOT_GRADED = ("not a notebook", "unsafe path", "duplicate")
+
+
 def summary_numbers(results: list[Result]) -> dict[str, Any]:
     graded = _scored(results)
     mean = sum(r.score for r in graded) / len(graded) if graded else 0.0
     mean_max = sum(r.max_score for r in graded) / len(graded) if graded else 0.0
+    skipped = sum(r.status in NOT_GRADED for r in results)
     return {
         "submissions": len(results),
         "graded": len(graded),
-        "failed_to_run": len(results) - len(graded),
+        "failed_to_run": len(results) - len(graded) - skipped,
+        "not_graded": skipped,
         "grader_errors": sum(r.status == "error" for r in results),
         "mean_score": round(mean, 4),
         "mean_max_score": round(mean_max, 4),
@@ -226,6 +232,12 @@ def summary_line(results: list[Result]) -> str:
     if numbers["mean_max_score"]:
         percent = 100 * numbers["mean_score"] / numbers["mean_max_score"]
         text += f" / {points_text(numbers['mean_max_score'])} ({percent:.0f}%)"
+    if numbers["not_graded"]:
+        count = numbers["not_graded"]
+        text += (
+            f"; {count} file{'s' if count != 1 else ''} not graded (not notebooks, duplicates "
+            "or unsafe zip paths: see grades.csv)"
+        )
     if numbers["grader_errors"]:
         text += f"; {numbers['grader_errors']} could not be graded because of a grader error"
     return text
