@@ -387,7 +387,7 @@ def _drop_tag(tag):
             lambda nb: setattr(
                 nb.cells[4],
                 "source",
-                "from motionlib.grading.spec import case, exercise, generated",
+                "from motionlib.grading.spec import case, exercise, generated, mistake",
             ),
             "answer cells without checks: ['lerp']",
         ),
@@ -550,7 +550,7 @@ def test_check_without_the_function_or_the_checks_file(released, monkeypatch):
 
 def test_check_all_exercises_totals_the_public_points(released):
     out = run_check("def lerp(p0, p1, u):\n    return 'x'", "check()")
-    assert "no function named hermite_point" in out and "total: 0/6 public points" in out
+    assert "no function named hermite_point" in out and "total: 0/7.5 public points" in out
 
 
 def test_check_in_the_grader_kernel_stays_silent(released, monkeypatch):
@@ -577,13 +577,13 @@ def test_check_cells_in_real_kernels_print_all_passed_then_not_implemented(tmp_p
     monkeypatch.delenv(checker_module.GRADING_ENV, raising=False)
     monkeypatch.delenv(checker_module.CHECKS_ENV, raising=False)
     solved = "".join(_run_in_kernel(DEMO / "00_demo.ipynb"))
-    for name, count in (("lerp", 3), ("hermite_point", 2), ("axis_angle_quaternion", 1)):
+    for name, count in (("lerp", 3), ("hermite_point", 3), ("axis_angle_quaternion", 2)):
         assert f"{name}: {count} of {count} public checks passed" in solved
     assert "FAILED" not in solved and "<exercise 'lerp': 3 public checks" in solved
     release(DEMO, tmp_path)
     stubs = "".join(_run_in_kernel(tmp_path / "00_demo.ipynb"))
     assert stubs.splitlines() == [
         "lerp: not implemented yet (0/3 points)",
-        "hermite_point: not implemented yet (0/2 points)",
-        "axis_angle_quaternion: not implemented yet (0/1 points)",
+        "hermite_point: not implemented yet (0/3 points)",
+        "axis_angle_quaternion: not implemented yet (0/1.5 points)",
     ]

@@ -72,8 +72,32 @@ def _index(index: tuple[int, ...]) -> str:
     return str(index[0]) if len(index) == 1 else str(tuple(index))
 
 
-def _number(x: Any) -> str:
-    return f"{x:.10g}" if isinstance(x, (float, np.floating)) else str(x)
+def _number(x: Any, digits: int = 10) -> str:
+    return f"{x:.{digits}g}" if isinstance(x, (float, np.floating)) else str(x)
+
+
+def format_array(array: Any, digits: int = 10, items: int = 6) -> str:
+    """A numeric array as ``[1, 2.5, -3]`` (nested for more axes), numbers with ``digits``
+    significant digits, each axis longer than ``items`` abbreviated as ``[a, b, c, ..., z]``."""
+    array = np.asarray(array)
+    if array.ndim == 0:
+        value = array.item()
+        return _number(float(value), digits) if array.dtype.kind == "f" else str(value)
+    rows = [format_array(row, digits, items) for row in array[: items // 2]]
+    if len(array) > items:
+        rows.append("...")
+        rows += [format_array(row, digits, items) for row in array[-(items // 2) :]]
+    else:
+        rows += [format_array(row, digits, items) for row in array[items // 2 :]]
+    return "[" + ", ".join(rows) + "]"
+
+
+def _digits(a: Any, b: Any) -> int:
+    """Significant digits (at least 10) that print ``a`` and ``b`` differently, if any do."""
+    for digits in range(10, 18):
+        if f"{float(a):.{digits}g}" != f"{float(b):.{digits}g}":
+            return digits
+    return 17
 
 
 def _is_numeric(value: Any) -> bool:
@@ -140,9 +164,11 @@ def _first_difference(
         return f"{_number(g)}{where}; expected {_number(e)}"
     differ = int((~close).sum())
     count = f" ({differ} of {expected.size} values differ)" if expected.size > 1 else ""
+    digits = _digits(g, e)
+    error, allowed = abs(float(g) - float(e)), atol + rtol * abs(float(e))
     return (
-        f"expected {_number(e)}{where}, got {_number(g)}{count}; "
-        f"tolerance rtol={rtol:g}, atol={atol:g}"
+        f"expected {_number(e, digits)}{where}, got {_number(g, digits)}{count}; "
+        f"error {error:.3g} > tolerance {allowed:.3g} (atol={atol:g} + rtol={rtol:g} * |expected|)"
     )
 
 
@@ -203,9 +229,14 @@ def same_rotation(expected: Any, got: Any, rtol: float, atol: float) -> str | No
         return f"NaN at index {_index(index)}"
     row = tuple(int(i) for i in np.argwhere(wrong)[0])
     where = f" at {_index(row)}" if row else ""
+    nearer = e[row] if np.abs(g[row] - e[row]).max() <= np.abs(g[row] + e[row]).max() else -e[row]
+    far = ~np.isclose(g[row], nearer, rtol=rtol, atol=atol)
+    digits = max((_digits(a, b) for a, b in zip(g[row][far], nearer[far], strict=True)), default=10)
+    error = float(np.abs(g[row] - nearer).max())
     return (
-        f"expected the rotation ±{np.array2string(e[row], precision=6)}{where}, "
-        f"got {np.array2string(g[row], precision=6)}; tolerance rtol={rtol:g}, atol={atol:g}"
+        f"expected the rotation ±{format_array(e[row], digits)}{where}, "
+        f"got {format_array(g[row], digits)}; error {error:.3g}, "
+        f"tolerance rtol={rtol:g}, atol={atol:g}"
     )
 
 

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from . import values
+from . import diagnose, values
 from .calling import call
 from .compare import COMPARISONS, compare, same_structure
 from .kernel import Kernel, KernelLost, Limits, OutputBudget, Sandbox
@@ -72,6 +72,11 @@ class CheckOutcome:
     atol: float
     hint: str
     messages: list[str] = field(default_factory=list)  # one per failed case, first few
+    # The diagnoses of the declared mistakes the failed cases agree with (diagnose.py).
+    diagnoses: list[str] = field(default_factory=list)
+    inputs: str = ""  # public checks: the inputs of the first failed case, abbreviated
+    # Hidden checks: the comparison's full messages (with expected values), for grading.json only.
+    details: list[str] = field(default_factory=list)
 
     @property
     def status(self) -> str:
@@ -387,13 +392,23 @@ def judge(planned: Planned, answers: list[tuple[str | None, str | None]]) -> Che
     check = planned.check
     passed = 0
     messages: list[str] = []
+    details: list[str] = []
+    diagnoses: list[str] = []
+    shown = ""
     for index, (text, error) in enumerate(answers):
+        found: list[str] = []
         if error is None:
-            error = _judge_case(planned, index, text)
+            error, detail, found = _judge_case(planned, index, text)
+            if detail and len(details) < 3:
+                details.append(detail[:MAX_MESSAGE])
         if error is None:
             passed += 1
-        elif len(messages) < 3:
+            continue
+        if len(messages) < 3:
             messages.append(error[:MAX_MESSAGE])
+        if not planned.hidden and not shown:
+            shown = diagnose.inputs_text(values.roundtrip(planned.inputs[index]))
+        diagnoses += [d for d in found if d not in diagnoses]
     total = len(answers)
     return CheckOutcome(
         name=check.name,
@@ -408,16 +423,20 @@ def judge(planned: Planned, answers: list[tuple[str | None, str | None]]) -> Che
         atol=check.atol,
         hint=check.hint,
         messages=messages,
+        diagnoses=diagnoses,
+        inputs=shown,
+        details=details,
     )
 
 
-def _judge_case(planned: Planned, index: int, text: str | None) -> str | None:
+def _judge_case(planned: Planned, index: int, text: str | None) -> tuple[str | None, str, list]:
+    """``(message or None, the full message a hidden check keeps from the student, diagnoses)``."""
     if text is None:
-        return "no result came back"
+        return "no result came back", "", []
     try:
         got = values.loads(text)
     except values.EncodingError as exc:
-        return f"returned data the grader cannot read ({exc})"
+        return f"returned data the grader cannot read ({exc})", "", []
     check = planned.check
     expected = planned.expected[index]
     try:
@@ -427,11 +446,22 @@ def _judge_case(planned: Planned, index: int, text: str | None) -> str | None:
                 message = same_structure(expected, got)
                 if message is None:
                     message = check.property(values.roundtrip(planned.inputs[index]), got)
-                return None if message is None else str(message)
-            name = check.compare if check.compare in COMPARISONS else "allclose"
-            return compare(name, expected, got, check.rtol, check.atol)
+                message = None if message is None else str(message)
+            else:
+                name = check.compare if check.compare in COMPARISONS else "allclose"
+                message = compare(name, expected, got, check.rtol, check.atol)
     except Exception as exc:  # odd data a comparison or property did not foresee
-        return f"the result could not be checked ({type(exc).__name__}: {exc})"[:MAX_MESSAGE]
+        return (
+            f"the result could not be checked ({type(exc).__name__}: {exc})"[:MAX_MESSAGE],
+            "",
+            [],
+        )
+    if message is None:
+        return None, "", []
+    found = diagnose.grader_diagnoses(planned, index, got)
+    if planned.hidden and check.property is None:
+        return diagnose.hidden_message(check, expected, got, message), message, found
+    return message, "", found
 
 
 # ------------------------------------------------------------------ one submission, a batch

@@ -5,18 +5,19 @@
 and runs them with :func:`run_exercise`. The file holds, for each exercise, its points, the
 total of its hidden points (a number, nothing else of the hidden checks) and each public check:
 name, points, comparison, tolerances, hint and its cases (inputs and expected value, encoded by
-:mod:`motionlib.grading.values`).
+:mod:`motionlib.grading.values`, and the results and diagnoses of the declared mistakes that
+fail the case, so that ``check()`` can name the mistake: :mod:`motionlib.grading.diagnose`).
 """
 
 from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from . import values
+from . import diagnose, values
 from .calling import call
 from .compare import COMPARISONS, compare
 from .spec import Exercise
@@ -35,7 +36,12 @@ def public_exercise(exercise: Exercise, reference: Callable[..., Any]) -> dict[s
                 raise ValueError(
                     f"the reference {exercise.name} fails on public check {check.name!r}: {error}."
                 )
-            cases.append({"inputs": values.encode(inputs), "expected": values.encode(result)})
+            expected = values.roundtrip(result)
+            case = {"inputs": values.encode(inputs), "expected": values.encode(expected)}
+            mistakes = diagnose.shipped_mistakes(exercise, check, inputs, expected)
+            if mistakes:
+                case["mistakes"] = mistakes
+            cases.append(case)
         checks.append(
             {
                 "name": check.name,
@@ -114,6 +120,8 @@ class CheckResult:
     total: int
     message: str | None = None  # the first failure, if any
     hint: str = ""
+    inputs: str = ""  # the inputs of the first failed case, abbreviated
+    diagnoses: list[str] = field(default_factory=list)  # mistakes the failures agree with
 
     @property
     def ok(self) -> bool:
@@ -122,13 +130,15 @@ class CheckResult:
 
 def run_check(function: Callable[..., Any], check: dict[str, Any]) -> CheckResult:
     """Run one public check (as :func:`public_exercise` wrote it) against ``function``."""
-    passed, message = 0, None
+    passed, message, shown = 0, None, ""
+    diagnoses: list[str] = []
     name = check["compare"] if check["compare"] in COMPARISONS else "allclose"
     cases = check["cases"]
     for case in cases:
         inputs = values.decode(case["inputs"])
         expected = values.decode(case["expected"])
         result, error = call(function, inputs)
+        got = None
         if error is None:
             try:
                 got = values.roundtrip(result)
@@ -137,13 +147,18 @@ def run_check(function: Callable[..., Any], check: dict[str, Any]) -> CheckResul
             error = compare(name, expected, got, check["rtol"], check["atol"])
         if error is None:
             passed += 1
-        elif message is None:
-            message = error
+            continue
+        if message is None:
+            message, shown = error, diagnose.inputs_text(values.decode(case["inputs"]))
+        if got is not None:
+            found = diagnose.matching_shipped(case, check, got)
+            diagnoses += [d for d in found if d not in diagnoses]
     total = len(cases)
     earned = check["points"] * passed / total if total else 0.0
     return CheckResult(
-        check["name"], check["points"], earned, passed, total, message, check["hint"]
-    )
+        check["name"], check["points"], earned, passed, total, message, check["hint"], shown,
+        diagnoses,
+    )  # fmt: skip
 
 
 def run_exercise(function: Callable[..., Any], exercise: dict[str, Any]) -> list[CheckResult]:

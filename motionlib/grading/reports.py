@@ -70,10 +70,17 @@ def feedback(result: Result) -> str:
             verdict = "passed" if check.status == "passed" else _clean(check.summary)
             points = f"{points_text(check.score)} / {points_text(check.points)}"
             lines.append(f"| {_clean(check.name)} | {kind} | {points} | {verdict} |")
-        hints = [c for c in exercise.checks if c.status != "passed" and c.hint]
-        if hints:
-            lines.append("")
-            lines += [f"- Hint ({_clean(c.name)}): {_clean(c.hint)}" for c in hints]
+        notes = []
+        for c in exercise.checks:
+            if c.status == "passed":
+                continue
+            if c.inputs:
+                notes.append(f"- Inputs ({_clean(c.name)}): {_clean(c.inputs)}")
+            notes += [f"- **Diagnosis** ({_clean(c.name)}): {_clean(d)}" for d in c.diagnoses]
+            if c.hint:
+                notes.append(f"- Hint ({_clean(c.name)}): {_clean(c.hint)}")
+        if notes:
+            lines += ["", *notes]
         lines.append("")
     troubled = [c for c in result.cells if c.status != "ok"]
     if troubled:
@@ -85,8 +92,12 @@ def feedback(result: Result) -> str:
 
 def _test(result: Result, exercise: str, check: CheckOutcome) -> dict[str, Any]:
     output = "passed" if check.status == "passed" else check.summary
-    if check.status != "passed" and check.hint:
-        output += f"\nHint: {check.hint}"
+    if check.status != "passed":
+        if check.inputs:
+            output += f"\nInputs: {check.inputs}"
+        output += "".join(f"\nDiagnosis: {d}" for d in check.diagnoses)
+        if check.hint:
+            output += f"\nHint: {check.hint}"
     return {
         "name": f"{exercise}: {check.name}",
         "score": _round(check.score),

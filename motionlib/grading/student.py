@@ -53,7 +53,10 @@ def format_results(name: str, results: list[CheckResult], hidden_points: float) 
             + (f"  ({r.passed} of {r.total} cases)" if r.total > 1 and not r.ok else "")
         )
         if not r.ok:
+            if r.inputs:
+                lines.append(f"          inputs: {r.inputs}")
             lines.append(f"          {r.message}")
+            lines += [f"          diagnosis: {d}" for d in r.diagnoses]
             if r.hint:
                 lines.append(f"          hint: {r.hint}")
     if hidden_points:

@@ -8,7 +8,10 @@ For every ``solutions/NN_topic.ipynb``:
    "not implemented yet";
 3. every hidden check can fail: for each one, some mutant (a deliberately wrong answer declared
    with ``mutants=``) loses points on it, for each of a few students' inputs;
-4. the reference answers are deterministic: the same seed gives the same expected values.
+4. the reference answers are deterministic: the same seed gives the same expected values;
+5. the teaching checks of :mod:`motionlib.grading.teaching`: kinds, lessons and diagnosed
+   mistakes of course sets, every mistake caught by a public check, the diagnosis share, no hint
+   that gives the answer away, variants with full marks.
 
 Mutants are the instructor's code and run here, in the grader's process, through the same
 comparison as students' results.
@@ -29,6 +32,7 @@ from .notebook import ExerciseSet, NotebookError, load_sets
 from .release import exercise_notebook
 from .student import points_text
 from .submissions import Submission
+from .teaching import check_teaching
 
 #: Pseudo-students whose hidden inputs each mutant is tried on.
 STUDENTS = ("validate-1", "validate-2", "validate-3")
@@ -207,5 +211,6 @@ def validate(
                 )
         check_determinism(exercise_set, report)
         check_mutants(exercise_set, report)
+        check_teaching(exercise_set, report)
         reports.append(report)
     return Report(reports)
