@@ -92,11 +92,12 @@ def format_array(array: Any, digits: int = 10, items: int = 6) -> str:
     return "[" + ", ".join(rows) + "]"
 
 
-def _digits(a: Any, b: Any) -> int:
-    """Significant digits (at least 10) that print ``a`` and ``b`` differently, if any do."""
-    for digits in range(10, 18):
+def _digits(a: Any, b: Any, least: int = 10) -> int:
+    """Significant digits that show where ``a`` and ``b`` differ: one more than the fewest that
+    print them differently, and at least ``least`` (at most 17, all a float has)."""
+    for digits in range(1, 18):
         if f"{float(a):.{digits}g}" != f"{float(b):.{digits}g}":
-            return digits
+            return min(max(least, digits + 1), 17)
     return 17
 
 
@@ -166,9 +167,11 @@ def _first_difference(
     count = f" ({differ} of {expected.size} values differ)" if expected.size > 1 else ""
     digits = _digits(g, e)
     error, allowed = abs(float(g) - float(e)), atol + rtol * abs(float(e))
+    shown = _digits(error, allowed, least=3)
     return (
         f"expected {_number(e, digits)}{where}, got {_number(g, digits)}{count}; "
-        f"error {error:.3g} > tolerance {allowed:.3g} (atol={atol:g} + rtol={rtol:g} * |expected|)"
+        f"error {error:.{shown}g} > tolerance {allowed:.{shown}g} "
+        f"(atol={atol:g} + rtol={rtol:g} * |expected|)"
     )
 
 
