@@ -367,8 +367,24 @@ def _submission(demo, exercise_name, mistake_name):
     return Submission(name, name, nbformat.writes(nb).encode())
 
 
+SWAPPED_LERP = """def lerp(p0, p1, u):
+    u = np.asarray(u, dtype=float)[..., np.newaxis]
+    return u * np.asarray(p0) + (1 - u) * np.asarray(p1)"""
+
+
+def _edited(demo, name, edit):
+    nb = nbformat.reads(demo.path.read_text(), as_version=4)
+    edit(nb)
+    return Submission(name, name, nbformat.writes(nb).encode())
+
+
+def _lerp_zeros(nb):
+    cell = next(c for c in nb.cells if c.metadata.get("motionlib", {}).get("exercise") == "lerp")
+    cell.source = "def lerp(p0, p1, u):\n    return np.zeros(2)"
+
+
 @pytest.mark.slow
-def test_grading_each_declared_mistake_names_it_in_feedback_md(tmp_path, demo):
+def test_grading_each_declared_mistake_names_it_in_feedback_md_and_mistakes_md(tmp_path, demo):
     wanted = {}
     submissions = []
     for exercise_name, mistake_name in _all_mistakes():
@@ -376,6 +392,12 @@ def test_grading_each_declared_mistake_names_it_in_feedback_md(tmp_path, demo):
         mistake = next(m for m in demo.exercises[exercise_name].mistakes if m.name == mistake_name)
         wanted[submission.id] = (exercise_name, mistake.diagnosis)
         submissions.append(submission)
+    swapped = demo.exercises["lerp"].mistakes[0].diagnosis
+    submissions.append(
+        _edited(demo, "twice", lambda nb: nb.cells.append(nbformat.v4.new_code_cell(SWAPPED_LERP)))
+    )
+    wanted["twice"] = ("lerp", swapped)
+    submissions.append(_edited(demo, "zeros", _lerp_zeros))
     batch = grade_all(
         submissions,
         {"00_demo": demo},
@@ -384,8 +406,70 @@ def test_grading_each_declared_mistake_names_it_in_feedback_md(tmp_path, demo):
     )
     write_reports(batch, tmp_path)
     for result in batch.results:
-        exercise_name, diagnosis = wanted[result.id]
         text = (tmp_path / "students" / result.id / "feedback.md").read_text()
-        assert "**Diagnosis** (" in text and diagnosis in text, text
         lost = {e.name for e in result.exercises if e.score < e.points}
+        if result.id == "zeros":
+            assert lost == {"lerp"} and "Diagnosis" not in text, text
+            continue
+        exercise_name, diagnosis = wanted[result.id]
+        assert "**Diagnosis** (" in text and diagnosis in text, text
         assert lost == {exercise_name}, text
+    twice = (tmp_path / "students" / "twice" / "feedback.md").read_text()
+    assert (
+        "Note: lerp is defined in 2 cells (cell 4 and cell 15); the grader runs the notebook top "
+        "to bottom and graded the last definition, in cell 15; the definitions differ." in twice
+    )
+    # The class report: who made which mistake, who failed without a diagnosis.
+    report = (tmp_path / "mistakes.md").read_text()
+    lerp = report[report.index("## 00\\_demo: lerp") : report.index("## 00\\_demo: hermite")]
+    assert "12 students: 7 full marks, 0 not attempted." in lerp
+    assert f"| 2 | {swapped} |" in lerp
+    assert "| 1 | failed without a diagnosis |" in lerp
+    hermite = report[report.index("## 00\\_demo: hermite") : report.index("## 00\\_demo: axis")]
+    assert "12 students: 8 full marks, 0 not attempted." in hermite
+    for mistake in demo.exercises["hermite_point"].mistakes:
+        assert f"| 1 | {mistake.diagnosis} |" in hermite
+    assert "| 0 | failed without a diagnosis |" in hermite
+
+
+# ---------------------------------------------------------------- redefinitions
+
+
+def test_check_says_which_of_several_definitions_it_tested(tmp_path, monkeypatch, demo):
+    right = demo.references["lerp"]
+    history = [
+        "",
+        "import numpy as np",
+        SWAPPED_LERP,
+        "def lerp(p0, p1, u):\n    return p0",
+        'check("lerp")',
+        SWAPPED_LERP,  # the first definition run again: it is the one tested
+    ]
+    release(DEMO, tmp_path)
+    monkeypatch.setenv("MOTIONLIB_CHECKS", str(tmp_path / "checks"))
+    out = Checker("00_demo")._report("lerp", {"lerp": right, "In": history})
+    assert (
+        "note: lerp has 2 different definitions in the cells you ran (In [3] and In [5]); this "
+        "check tested the one run last, In [5]." in out
+    )
+    same = ["", SWAPPED_LERP, SWAPPED_LERP.replace("    u =", "    # a comment\n    u =")]
+    assert "note:" not in Checker("00_demo")._report("lerp", {"lerp": right, "In": same})
+    assert "note:" not in Checker("00_demo")._report("lerp", {"lerp": right})
+
+
+def test_the_grader_names_the_graded_definition():
+    from motionlib.grading.notebook import Cell
+    from motionlib.grading.redefined import notebook_note
+
+    cells = [
+        Cell(2, "code", "def f(x):\n    'One.'\n    return x"),
+        Cell(5, "code", "print(1)"),
+        Cell(7, "code", "def f(x):\n    return x"),
+    ]
+    assert notebook_note(cells, "f") == (
+        "f is defined in 2 cells (cell 3 and cell 8); the grader runs the notebook top to bottom "
+        "and graded the last definition, in cell 8 (the definitions are the same code)."
+    )
+    cells.append(Cell(9, "code", "def f(x):\n    return -x"))
+    assert notebook_note(cells, "f").endswith("in cell 10; the definitions differ.")
+    assert notebook_note(cells[:2], "f") is None

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from . import diagnose, values
+from . import diagnose, redefined, values
 from .calling import call
 from .compare import COMPARISONS, compare, same_structure
 from .kernel import Kernel, KernelLost, Limits, OutputBudget, Sandbox
@@ -98,6 +98,8 @@ class ExerciseOutcome:
     name: str
     points: float
     checks: list[CheckOutcome]
+    note: str = ""  # which definition was graded, when the notebook has several
+    mistakes: list[str] = field(default_factory=list)  # the diagnoses the exercise declares
 
     @property
     def score(self) -> float:
@@ -528,7 +530,13 @@ def _grade_into(
     finally:
         run.close()
     result.exercises = [
-        ExerciseOutcome(n, exercise_set.exercises[n].points, checks)
+        ExerciseOutcome(
+            n,
+            exercise_set.exercises[n].points,
+            checks,
+            redefined.notebook_note(notebook.code_cells, n) or "",
+            [m.diagnosis for m in exercise_set.exercises[n].mistakes],
+        )
         for n, checks in outcomes.items()
     ]
     result.cells = [

@@ -9,6 +9,8 @@
 ``students/<id>/results.json``   the same in Gradescope's ``results.json`` format
 ``grading.json``                 every check of every submission with its seed and outcome, the
                                  batch seed, the limits and the sandbox used
+``mistakes.md``                  what the class got wrong: per exercise, how many students made
+                                 each diagnosed mistake (:mod:`motionlib.grading.classreport`)
 ===============================  ===============================================================
 """
 
@@ -24,6 +26,7 @@ from typing import Any
 
 import motionlib
 
+from .classreport import mistakes_markdown
 from .grader import Batch, CheckOutcome, Result
 from .student import points_text
 
@@ -62,6 +65,7 @@ def feedback(result: Result) -> str:
         lines += [
             f"## {exercise.name}: {points_text(exercise.score)} / {points_text(exercise.points)}",
             "",
+            *([f"Note: {_clean(exercise.note)}", ""] if exercise.note else []),
             "| check | kind | points | result |",
             "|---|---|---|---|",
         ]
@@ -244,7 +248,8 @@ def write_reports(batch: Batch, out: str | Path) -> list[Path]:
         )
         written += [folder / "feedback.md", folder / "results.json"]
     (out / "grades.csv").write_text(gradebook(batch.results), encoding="utf-8")
+    (out / "mistakes.md").write_text(mistakes_markdown(batch.results), encoding="utf-8")
     (out / "grading.json").write_text(
         json.dumps(machine_report(batch), indent=1, default=str) + "\n", encoding="utf-8"
     )
-    return [*written, out / "grades.csv", out / "grading.json"]
+    return [*written, out / "grades.csv", out / "mistakes.md", out / "grading.json"]

@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from . import spec
+from . import redefined, spec
 from .calling import NotDefined, describe_exception, find_function
 from .public import CheckResult, load_public, public_exercise, run_exercise
 
@@ -106,6 +106,9 @@ class Checker:
             earned += sum(r.earned for r in results)
             total += sum(r.points for r in results)
             blocks.append(format_results(exercise["name"], results, exercise["hidden_points"]))
+            note = redefined.kernel_note(namespace, exercise["name"])
+            if note:
+                blocks.append(f"  {note}")
         if name is None and len(blocks) > 1:
             blocks.append(f"total: {points_text(earned)}/{points_text(total)} public points")
         return "\n".join(blocks)
