@@ -9,6 +9,8 @@
 ``students/<id>/results.json``   the same in Gradescope's ``results.json`` format
 ``grading.json``                 every check of every submission with its seed and outcome, the
                                  batch seed, the limits and the sandbox used
+``mistakes.md``                  what the class got wrong: per exercise, how many students made
+                                 each diagnosed mistake (:mod:`motionlib.grading.classreport`)
 ===============================  ===============================================================
 """
 
@@ -24,6 +26,7 @@ from typing import Any
 
 import motionlib
 
+from .classreport import mistakes_markdown
 from .grader import Batch, CheckOutcome, Result
 from .redact import student_summary
 from .roster import roster_rows
@@ -64,6 +67,7 @@ def feedback(result: Result) -> str:
         lines += [
             f"## {exercise.name}: {points_text(exercise.score)} / {points_text(exercise.points)}",
             "",
+            *([f"Note: {_clean(exercise.note)}", ""] if exercise.note else []),
             "| check | kind | points | result |",
             "|---|---|---|---|",
         ]
@@ -72,10 +76,17 @@ def feedback(result: Result) -> str:
             verdict = "passed" if check.status == "passed" else _clean(student_summary(check))
             points = f"{points_text(check.score)} / {points_text(check.points)}"
             lines.append(f"| {_clean(check.name)} | {kind} | {points} | {verdict} |")
-        hints = [c for c in exercise.checks if c.status != "passed" and c.hint]
-        if hints:
-            lines.append("")
-            lines += [f"- Hint ({_clean(c.name)}): {_clean(c.hint)}" for c in hints]
+        notes = []
+        for c in exercise.checks:
+            if c.status == "passed":
+                continue
+            if c.inputs:
+                notes.append(f"- Inputs ({_clean(c.name)}): {_clean(c.inputs)}")
+            notes += [f"- **Diagnosis** ({_clean(c.name)}): {_clean(d)}" for d in c.diagnoses]
+            if c.hint:
+                notes.append(f"- Hint ({_clean(c.name)}): {_clean(c.hint)}")
+        if notes:
+            lines += ["", *notes]
         lines.append("")
     troubled = [c for c in result.cells if c.status != "ok"]
     if troubled:
@@ -87,8 +98,12 @@ def feedback(result: Result) -> str:
 
 def _test(result: Result, exercise: str, check: CheckOutcome) -> dict[str, Any]:
     output = "passed" if check.status == "passed" else student_summary(check)
-    if check.status != "passed" and check.hint:
-        output += f"\nHint: {check.hint}"
+    if check.status != "passed":
+        if check.inputs:
+            output += f"\nInputs: {check.inputs}"
+        output += "".join(f"\nDiagnosis: {d}" for d in check.diagnoses)
+        if check.hint:
+            output += f"\nHint: {check.hint}"
     return {
         "name": f"{exercise}: {check.name}",
         "score": _round(check.score),
@@ -267,6 +282,7 @@ def write_reports(batch: Batch, out: str | Path, roster: list[str] | None = None
         written += [folder / "feedback.md", folder / "results.json"]
     rows = batch.results if roster is None else roster_rows(batch.results, roster)
     (out / "grades.csv").write_text(gradebook(rows), encoding="utf-8")
+    (out / "mistakes.md").write_text(mistakes_markdown(batch.results), encoding="utf-8")
     machine = machine_report(batch)
     if roster is not None:
         machine["roster"] = {
@@ -277,4 +293,4 @@ def write_reports(batch: Batch, out: str | Path, roster: list[str] | None = None
     (out / "grading.json").write_text(
         json.dumps(machine, indent=1, default=str) + "\n", encoding="utf-8"
     )
-    return [*written, out / "grades.csv", out / "grading.json"]
+    return [*written, out / "grades.csv", out / "mistakes.md", out / "grading.json"]

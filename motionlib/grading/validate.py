@@ -18,6 +18,9 @@ For every ``solutions/NN_topic.ipynb``:
 7. the library does not answer the exercise: an exercise declared with ``library=`` (the body
    of an answer that calls motionlib's own implementation) is graded with that answer by the
    real grader, in the real sandbox, and must earn 0 points.
+8. the teaching checks of :mod:`motionlib.grading.teaching`: kinds, lessons and diagnosed
+   mistakes of course sets, every mistake caught by a public check, the diagnosis share, no hint
+   that gives the answer away, variants with full marks.
 
 Mutants are the instructor's code and run here, in the grader's process, through the same
 comparison as students' results.
@@ -53,6 +56,7 @@ from .release import exercise_notebook
 from .spec import Check, Exercise, case_seed
 from .student import points_text
 from .submissions import Submission
+from .teaching import check_teaching
 
 #: Pseudo-students whose hidden inputs each mutant is tried on.
 STUDENTS = ("validate-1", "validate-2", "validate-3")
@@ -479,5 +483,6 @@ def validate(
         check_seeds(exercise_set, report, seeds)
         check_automatic_mutants(exercise_set, report)
         check_library(exercise_set, batch.results, report)
+        check_teaching(exercise_set, report)
         reports.append(report)
     return Report(reports)
