@@ -380,3 +380,46 @@ def test_frame_explorer_titles_the_helix_closed_forms_and_draws_three_arrows():
 def test_explorers_reject_bad_input(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def test_frames_figure_is_labelled_and_shows_the_whole_path():
+    fig = pictures.frames_figure(kinds=("frenet", "rmf"), samples=80)
+    fig.canvas.draw()
+    path = pictures.flight_path()
+    points = path(np.linspace(*path.domain, 80))
+    assert fig._suptitle is not None and "sail" in fig._suptitle.get_text()
+    for ax in fig.axes:
+        assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_zlabel()) == ("x", "y", "z")
+        assert ax.get_title()
+        labels = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert labels[:2] == ["path", "start"]
+        assert any("sail" in label for label in labels) and any(
+            "shadow" in label for label in labels
+        )
+        for k, limits in enumerate((ax.get_xlim(), ax.get_ylim(), ax.get_zlim())):
+            assert limits[0] <= points[:, k].min() and points[:, k].max() <= limits[1]
+        start = next(line for line in ax.lines if line.get_label() == "start")
+        np.testing.assert_allclose(np.ravel(start.get_data_3d()), points[0])
+        shadow = next(line for line in ax.lines if line.get_color() == "#c8c8c8")
+        x, y, z = shadow.get_data_3d()
+        np.testing.assert_allclose(np.column_stack([x, y]), points[:, :2])
+        assert np.all(z < points[:, 2].min())  # on the ground, below the whole path
+
+
+def test_kernel_smoothing_figure_draws_the_library_kernels_and_results():
+    raw = pictures.noisy_path()
+    fig = pictures.kernel_smoothing_figure(raw, half_width=2)
+    kernels, paths = fig.axes
+    assert [line.get_label() for line in kernels.lines] == list(frames.KERNELS)
+    for line, kernel in zip(kernels.lines, frames.KERNELS, strict=True):
+        np.testing.assert_allclose(line.get_xdata(), np.arange(-2, 3))
+        np.testing.assert_allclose(line.get_ydata(), frames.path_kernel(kernel, 2))
+    np.testing.assert_allclose(paths.lines[0].get_xydata(), raw)
+    for line, kernel in zip(paths.lines[1:], frames.KERNELS, strict=True):
+        np.testing.assert_allclose(line.get_xydata(), frames.convolve_path(raw, kernel, 2))
+    for ax in fig.axes:
+        assert ax.get_xlabel() and ax.get_ylabel() and ax.get_title() and ax.get_legend()
+    with pytest.raises(ValueError, match="at least 5 points"):
+        pictures.kernel_smoothing_figure([[0, 0], [1, 1]])
+    with pytest.raises(ValueError, match="half_width"):
+        pictures.kernel_smoothing_figure(half_width=0)

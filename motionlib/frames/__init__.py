@@ -31,6 +31,8 @@ name                         submodule         what
 :func:`bank_angles`
 :func:`smooth_path`          ``smoothing``     Parent's linear and cubic smoothing of noisy path
                                                points
+:func:`convolve_path`,       ``smoothing``     smoothing by a convolution kernel (box, tent,
+:func:`path_kernel`                            Gaussian): weighted neighbour averages
 :func:`on_surface`,          ``height_field``  a path laid on a height field at a fixed height
 :class:`HeightGrid`                            above it
 :func:`follow_path`,         ``follow``        the whole pipeline: times, positions at a chosen
@@ -76,7 +78,8 @@ from .frenet_frame import curvature, curvature_vector, frenet, normal_flips
 from .height_field import HeightGrid, on_surface
 from .look_at import center_of_interest, from_tangent_up
 from .rmf import roll_angle, rotation_minimizing
-from .smoothing import smooth_path
+from .smoothing import KERNELS as KERNELS
+from .smoothing import convolve_path, path_kernel, smooth_path
 
 # STRAIGHT_TOL, PARALLEL_TOL and ORIENTATIONS are public (re-exported above) but, as before the
 # split, not part of ``import *``.
@@ -87,6 +90,7 @@ __all__ = [
     "bank",
     "bank_angles",
     "center_of_interest",
+    "convolve_path",
     "curvature",
     "curvature_vector",
     "follow_path",
@@ -94,6 +98,7 @@ __all__ = [
     "from_tangent_up",
     "normal_flips",
     "on_surface",
+    "path_kernel",
     "roll_angle",
     "rotation_minimizing",
     "smooth_path",

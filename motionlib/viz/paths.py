@@ -363,9 +363,11 @@ def frames_figure(
 ):
     """The same path with each kind of moving frame, drawn as a sail along the path.
 
-    The sail rises from the path (black) along each frame's normal, the "up" of an object
-    flying it. Where the Frenet sail jumps to the other side, its normal has flipped (an
-    inflection); on the straight stretch it is only interpolated. The rotation-minimizing
+    The sail rises from the path (black, its start marked by a circle) along each frame's
+    normal, the "up" of an object flying it; the grey curve is the path's shadow on the ground
+    plane below it. The axes are labelled and the legend names the three. Where the Frenet sail
+    jumps to the other side, its normal has flipped (an inflection); on the straight start it
+    is the filled-in normal of :func:`motionlib.frames.frenet`. The rotation-minimizing
     sail turns only as much as the path forces it to; the banked one leans into the turns.
 
     Parameters
@@ -376,7 +378,7 @@ def frames_figure(
 
     Returns
     -------
-    Figure with one 3-D axes per kind.
+    Figure with one labelled 3-D axes per kind, each with a legend.
     """
     curve = flight_path() if curve is None else curve
     _check_curve(curve)
@@ -389,17 +391,33 @@ def frames_figure(
     points = _points3(curve, u)
     size = float(np.max(np.ptp(points, axis=0)))
     floor = float(points[:, 2].min()) - 0.1 * size
-    fig = plt.figure(figsize=(4.2 * len(kinds), 4.0))
+    fig = plt.figure(figsize=(4.6 * len(kinds), 4.6))
     colors = [COLORS["curve"], COLORS["second"], COLORS["third"], COLORS["highlight"]]
     for k, kind in enumerate(kinds):
         ax = fig.add_subplot(1, len(kinds), k + 1, projection="3d")
         f = _orientation(curve, u, kind)
         _sail(ax, points, f.normal, 0.05 * size, colors[k % 4])
-        ax.plot(*points.T, color=COLORS["keys"], lw=1.2)
+        ax.plot(*points.T, color=COLORS["keys"], lw=1.2, label="path")
+        ax.plot(*points[0], "o", color=COLORS["keys"], ms=6, mfc="white", label="start")
         _ground(ax, points, floor)
-        _box(ax, points, floor=floor)
-        _bare(ax)
+        _box(ax, points, floor=floor, zoom=0.95)  # the whole path, straight start included
+        ax.view_init(elev=28, azim=-60)
+        _label_axes(ax)
+        ax.tick_params(labelsize=7)
+        ax.locator_params(axis="z", nbins=4)
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            axis.set_pane_color((1.0, 1.0, 1.0, 0.0))  # clear panes: the shadow shows
         ax.set_title(_TITLES[kind], fontsize=10)
+        handles, labels = ax.get_legend_handles_labels()
+        handles += [
+            plt.Rectangle((0, 0), 1, 1, color=colors[k % 4], alpha=0.6),
+            plt.Line2D([], [], color="#c8c8c8", lw=1),
+        ]
+        labels += ["sail: from the path along the normal", "shadow of the path on the ground"]
+        ax.legend(handles, labels, fontsize=7, loc="upper left")
+    fig.suptitle(
+        "each frame's normal (the object's up) drawn as a sail along the path", fontsize=10
+    )
     fig.tight_layout()
     return fig
 
@@ -497,9 +515,11 @@ def flight_animation(
 ):
     """A glider flies the path once in each panel, each oriented its own way.
 
-    At constant speed (equal steps of arc length, Lesson 2). Watch the Frenet glider turn
-    over at the inflection and spin on the straight stretch's edges, the rotation-minimizing
-    one stay level but never lean, and the banked one lean into every turn.
+    At constant speed (equal steps of arc length, Lesson 2). Watch the Frenet glider fly the
+    straight start tilted at one constant angle (:func:`motionlib.frames.frenet` fills the
+    undefined normal there with the first bend's normal; it does not spin) and turn over once,
+    at the inflection, the rotation-minimizing one stay level but never lean, and the banked one
+    lean into every turn.
 
     Parameters
     ----------
@@ -1192,3 +1212,37 @@ def ride_explorer(ride: coaster.Ride):
         fig.tight_layout()
 
     return explore(draw, t=float_slider(12.0, 0.0, float(np.floor(ride.lap_time)), 0.5, "t"))
+
+
+def kernel_smoothing_figure(points: ArrayLike | None = None, half_width: int = 3):
+    """Smoothing a hand-drawn path by convolution with a box, a tent and a Gaussian kernel.
+
+    Left: the three kernels' weights :math:`w_k` for offsets :math:`k = -h .. h`
+    (:func:`motionlib.frames.path_kernel`). Right: the drawn points and each kernel's one-pass
+    result, :math:`P'_i = \\sum_k w_k P_{i+k}` (:func:`motionlib.frames.convolve_path`).
+
+    Returns
+    -------
+    Figure with two axes: three kernel lines, then the drawn points and three smoothed paths.
+    """
+    raw = noisy_path() if points is None else as_points(points, "points", min_count=5, dims=(2,))
+    h = _frame_count(half_width, "half_width", 1, 50)
+    fig, (left, right) = plt.subplots(
+        1, 2, figsize=(10, 3.4), gridspec_kw={"width_ratios": [1, 2.2]}
+    )
+    colors = [COLORS["third"], COLORS["second"], COLORS["curve"]]
+    offsets = np.arange(-h, h + 1)
+    right.plot(*raw.T, "o", color=COLORS["control"], ms=3, label="drawn")
+    for kernel, color in zip(frames.KERNELS, colors, strict=True):
+        left.plot(offsets, frames.path_kernel(kernel, h), "o-", color=color, lw=1.5, label=kernel)
+        smooth = frames.convolve_path(raw, kernel, h)
+        right.plot(*smooth.T, color=color, lw=1.8, label=f"{kernel}, h = {h}")
+    left.set(xlabel="offset k", ylabel="weight w_k")
+    left.set_title(f"kernels, h = {h} (each sums to 1)", fontsize=10)
+    left.legend(fontsize=8)
+    left.grid(alpha=0.3)
+    right.set(xlabel="x", ylabel="y")
+    right.set_title("one pass of each kernel", fontsize=10)
+    right.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    return fig
