@@ -480,3 +480,50 @@ def test_sinusoidal_pieces_explorer_marks_one_over_f():
 def test_explorers_reject_bad_input_before_showing_anything(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+# --------------------------------------------------------------------------------------------
+# The slide's nearest-entry lookup against the accurate inverse (Lesson 5, section 7)
+# --------------------------------------------------------------------------------------------
+
+
+def test_nearest_entry_parameters_pick_the_entry_nearest_each_distance():
+    from motionlib import arclength
+
+    path = curves.CatmullRom(pictures.PATH_KEYS)
+    table = arclength.ArcLengthTable(path, samples=200, normalized=True)
+    s = np.random.default_rng(7).uniform(0, 1, 300)
+    brute = table.u[np.abs(table.s[None, :] - s[:, None]).argmin(axis=1)]  # written out here
+    np.testing.assert_array_equal(pictures.nearest_entry_parameters(table, s), brute)
+    np.testing.assert_array_equal(
+        pictures.nearest_entry_parameters(table, [0.0, 1.0]), table.u[[0, -1]]
+    )
+    with pytest.raises(ValueError, match="table must be an arclength"):
+        pictures.nearest_entry_parameters(path, s)
+    with pytest.raises(ValueError, match="s"):
+        pictures.nearest_entry_parameters(table, [0.5, np.nan])
+
+
+def test_lookup_comparison_figure_draws_both_ways_and_the_half_spacing_bound():
+    from motionlib import arclength
+
+    path = curves.CatmullRom(pictures.PATH_KEYS)
+    ease = easing.ConstantAcceleration(0.4, 0.7)
+    fig = pictures.lookup_comparison_figure(path, ease, samples=50, frames=11)
+    per_frame, error = fig.axes
+    arc = arclength.ArcLength(path)
+    t = np.linspace(0, 1, 11)
+    np.testing.assert_allclose(per_frame.lines[0].get_ydata(), np.diff(arc.length * ease(t)))
+    table = arclength.ArcLengthTable(path, samples=50, normalized=True)
+    slide = arc.arc_length(pictures.nearest_entry_parameters(table, ease(t)))
+    np.testing.assert_allclose(per_frame.lines[1].get_ydata(), np.diff(slide))
+    np.testing.assert_allclose(error.lines[0].get_ydata(), slide - arc.length * ease(t))
+    bound = abs(error.lines[1].get_ydata()[0])
+    assert bound == pytest.approx(arc.length * np.diff(table.s).max() / 2)
+    # the slide's error stays within half the widest spacing plus the table's chord error
+    chords = np.abs(arc.length * table.s - arc.arc_length(table.u)).max()
+    assert np.abs(error.lines[0].get_ydata()).max() <= bound + chords + 1e-9
+    for ax in fig.axes:
+        assert ax.get_xlabel() and ax.get_ylabel() and ax.get_title() and ax.get_legend()
+    with pytest.raises(ValueError, match="samples"):
+        pictures.lookup_comparison_figure(samples=1)

@@ -445,3 +445,85 @@ def test_parametric_ball_animation_rejects_bad_input(kwargs, match):
 def test_parametric_ball_animation_needs_a_planar_curve():
     with pytest.raises(ValueError, match="2-D points"):
         pictures.parametric_ball_animation(curves.Bezier([[0, 0, 0], [1, 1, 1]]))
+
+
+# --------------------------------------------------------------------------------------------
+# Knot multiplicity
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("degree", [2, 3, 4])
+def test_multiplicity_knots_merge_the_middle_knots_and_continuity_drops_by_one_each(degree):
+    from scipy.interpolate import BSpline as ScipyBSpline
+
+    points = np.random.default_rng(degree).normal(size=(10, 2))
+    for m in range(1, degree + 1):
+        t = pictures.multiplicity_knots(len(points), degree, m)
+        assert t.size == len(points) + degree + 1 and np.all(np.diff(t) >= 0)
+        values, counts = np.unique(t[degree + 1 : len(points)], return_counts=True)
+        assert counts.max() == m  # one interior knot repeated m times
+        knot = values[np.argmax(counts)]
+        oracle = ScipyBSpline(t, points, degree)  # scipy: the same knots and control points
+        jumps = [
+            np.linalg.norm(oracle(knot, nu=k) - oracle(knot - 1e-10, nu=k))
+            for k in range(degree + 1)
+        ]
+        # C^(p - m): derivatives up to p - m continuous, order p - m + 1 jumps
+        assert max(jumps[: degree - m + 1]) < 1e-6 * max(1.0, max(jumps))
+        assert jumps[degree - m + 1] > 1e-3
+        ours = curves.BSpline(points, degree=degree, knots=t)
+        u = np.linspace(0, 1, 41)
+        np.testing.assert_allclose(ours(u), oracle(u), atol=1e-12)
+
+
+def test_multiplicity_knots_errors():
+    with pytest.raises(ValueError, match="multiplicity must be at most the degree"):
+        pictures.multiplicity_knots(8, 3, 4)
+    with pytest.raises(ValueError, match="count must be at least"):
+        pictures.multiplicity_knots(5, 3, 2)
+    with pytest.raises(ValueError, match="degree must be a positive integer"):
+        pictures.multiplicity_knots(8, 0, 1)
+
+
+def test_knot_multiplicity_figure_shades_the_first_derivative_that_jumps():
+    fig = pictures.knot_multiplicity_figure(degree=3, multiplicities=(1, 2, 3))
+    axes = np.array(fig.axes).reshape(4, 3)
+    points = pictures.MULTIPLICITY_POINTS
+    for column, m in enumerate((1, 2, 3)):
+        top = axes[0, column]
+        assert f"repeated {m}x" in top.get_title() and f"C^{{{3 - m}}}" in top.get_title()
+        spline = curves.BSpline(points, 3, pictures.multiplicity_knots(len(points), 3, m))
+        curve = top.lines[1].get_xydata()
+        np.testing.assert_allclose(curve, spline(np.linspace(0, 1, len(curve))), atol=1e-12)
+        for row in range(1, 4):
+            shaded = axes[row, column].get_facecolor()[:3] != (1.0, 1.0, 1.0)
+            assert shaded == (row == 3 - m + 1)
+            assert axes[row, column].get_legend() is not None
+    assert axes[-1, 0].get_xlabel() == "u"
+    with pytest.raises(ValueError, match="degree must be an integer from 2 to 4"):
+        pictures.knot_multiplicity_figure(degree=1)
+    with pytest.raises(ValueError, match="multiplicity must be at most the degree"):
+        pictures.knot_multiplicity_figure(degree=2, multiplicities=(3,))
+
+
+def test_multiplicity_explorer_sliders_redraw():
+    panel = pictures.multiplicity_explorer()
+    check_panel(panel, ["multiplicity", "degree"])
+    check_every_control_changes_the_picture(panel)
+    check_first_slider_redraws(panel, one_step=True)
+    plt.close("all")
+    panel.f(multiplicity=4, degree=2)  # cut back to the degree: C0
+    assert "repeated 2x" in plt.gcf().axes[0].get_title()
+
+
+def test_bspline_explorer_knot_merges_with_an_interior_neighbour_not_with_the_ends():
+    t = pictures._knots_with(7, 3, 0.252)
+    assert np.count_nonzero(t == 0.25) == 2  # snapped onto 0.25: a double knot
+    assert np.count_nonzero(t == 0.0) == 4  # the clamped end keeps multiplicity p + 1
+    t1 = pictures._knots_with(7, 1, 0.05)
+    assert np.all(np.diff(t1[1:-1]) >= 0.02 - 1e-12)  # degree 1: no double knot
+    t4 = pictures._knots_with(7, 4, 0.05)
+    assert np.count_nonzero(t4 == 0.0) == 5 and np.count_nonzero(t4 == t4[5]) == 2
+    panel = pictures.bspline_explorer()
+    plt.close("all")
+    panel.f(knot=0.25, degree=3)  # draws with the double knot

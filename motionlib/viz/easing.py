@@ -706,3 +706,114 @@ def position_time_explorer(points: ArrayLike | None = None, frames: ArrayLike | 
         position_time_figure(points, moved)
 
     return explore(draw, frame=float_slider(base[2], low, high, 1.0, "frame of C"))
+
+
+# --------------------------------------------------------------------------------------------
+# The slide's table with nearest-entry lookup against the accurate inverse
+# --------------------------------------------------------------------------------------------
+
+
+def nearest_entry_parameters(table: Any, s: ArrayLike) -> FloatArray:
+    """The slide's ``s -> u``: the parameter of the table entry whose distance is nearest ``s``.
+
+    .. math:: u = u_{i^*}, \\qquad i^* = \\arg\\min_i |G(u_i) - s|
+
+    No interpolation between entries (the lecture's arc-length and ease-in/ease-out
+    animations); ties go to the lower entry.
+
+    Parameters
+    ----------
+    table : an :class:`motionlib.arclength.ArcLengthTable`.
+    s : distances in the table's units (``[0, 1]`` for a normalized table).
+
+    Returns
+    -------
+    Parameters ``u``, the shape of ``s``.
+    """
+    from ..arclength import ArcLengthTable
+
+    if not isinstance(table, ArcLengthTable):
+        raise ValueError(f"table must be an arclength.ArcLengthTable; got {type(table).__name__}.")
+    values = as_float_array(s, "s")
+    require_finite(values, "s")
+    entries = table.s
+    above = np.clip(np.searchsorted(entries, values.ravel()), 1, entries.size - 1)
+    below = above - 1
+    nearer_below = values.ravel() - entries[below] <= entries[above] - values.ravel()
+    return table.u[np.where(nearer_below, below, above)].reshape(values.shape)
+
+
+def lookup_comparison_figure(
+    curve: Any | None = None, ease: Any = None, samples: int = 1000, frames: int = 25
+):
+    """The slide's eased motion (a table, nearest entry) beside the accurate one, frame by frame.
+
+    Both place frame ``k`` (time ``t_k = k / (frames - 1)``) at the distance ``L s(t_k)``: the
+    slide's way by the entry of a ``samples``-entry normalized table nearest ``s(t_k)``
+    (:func:`nearest_entry_parameters`), the accurate way by
+    :meth:`motionlib.arclength.ArcLength.parameter`. Left: the distance covered in each frame
+    by both. Right: how far (along the path) the slide's object is from where it should be,
+    against half the widest spacing of the table's entries,
+    :math:`L \\max_i (G_{i+1} - G_i) / 2` (the entries are equally spaced in u, not in distance).
+
+    Parameters
+    ----------
+    curve : the path (default: Catmull-Rom through :data:`PATH_KEYS`).
+    ease : the distance-time function (default ``ConstantAcceleration(0.4, 0.7)``).
+    samples : entries of the table, 2 to 100000.
+    frames : number of frames, 2 to 200.
+
+    Returns
+    -------
+    Figure with two axes.
+    """
+    from ..arclength import ArcLengthTable
+
+    curve = curves.CatmullRom(PATH_KEYS) if curve is None else curve
+    if not is_curve(curve):
+        raise ValueError("curve must be a curve: callable with derivative() and domain.")
+    ease = easing.ConstantAcceleration(0.4, 0.7) if ease is None else _ease_or_linear(ease)
+    samples = _count(samples, "samples", 2, 100_000)
+    frames = _count(frames, "frames", 2, 200)
+    arc = ArcLength(curve)
+    table = ArcLengthTable(curve, samples=samples, normalized=True)
+    times = np.linspace(0.0, 1.0, frames)
+    wanted = np.clip(_sampled(ease(times), "ease(t)", frames), 0.0, 1.0)
+    u_slide = nearest_entry_parameters(table, wanted)
+    s_slide = np.asarray(arc.arc_length(u_slide), dtype=float)
+    s_true = arc.length * wanted
+    fig, (left, right) = plt.subplots(1, 2, figsize=(9.0, 3.3))
+    middle = (times[:-1] + times[1:]) / 2
+    left.plot(
+        middle, np.diff(s_true), "o-", color=COLORS["curve"], ms=4, label="accurate u(L s(t))"
+    )
+    left.plot(
+        middle,
+        np.diff(s_slide),
+        "s--",
+        color=COLORS["highlight"],
+        ms=3,
+        lw=1,
+        label=f"slide: nearest of {samples} entries",
+    )
+    left.set(xlabel="time t (middle of the frame)", ylabel="distance per frame")
+    left.set_title("distance covered in each frame", fontsize=10)
+    left.legend(fontsize=8)
+    left.grid(alpha=0.3)
+    right.plot(
+        times, s_slide - s_true, "s-", color=COLORS["highlight"], ms=3, label="slide's error"
+    )
+    bound = arc.length * float(np.diff(table.s).max()) / 2
+    for sign in (1, -1):
+        right.axhline(
+            sign * bound,
+            ls=":",
+            color=COLORS["keys"],
+            label="half the widest entry spacing" if sign > 0 else None,
+        )
+    right.set(xlabel="time t", ylabel="distance error along the path")
+    right.set_title("slide's way minus accurate way", fontsize=10)
+    right.legend(fontsize=8)
+    right.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig

@@ -9,7 +9,7 @@ this module only draws them.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import matplotlib.pyplot as plt
@@ -35,6 +35,12 @@ KEYS = np.array([[0.0, 0.0], [1.0, 1.8], [2.6, 2.2], [3.6, 0.6], [5.0, 0.2], [6.
 #: Eight keys on a zigzag, long enough that moving one key shows how far its influence reaches.
 ZIGZAG = np.array(
     [[0, 0], [1, 1.2], [2, 0.4], [3, 1.5], [4, 0.5], [5, 1.4], [6, 0.3], [7, 1.0]], dtype=float
+)
+
+#: Seven control points of the knot-multiplicity pictures, uneven enough that every derivative
+#: that may jump at the middle knot does.
+MULTIPLICITY_POINTS = np.array(
+    [[0.0, 0.0], [1.0, 2.0], [2.5, 2.6], [3.5, 1.2], [5.0, 0.4], [5.6, 2.0], [7.0, 2.2]]
 )
 
 #: Keys with very uneven spacing: uniform Catmull-Rom loops between the close pairs.
@@ -775,12 +781,27 @@ def blended_parabolas_explorer(points: ArrayLike | None = None) -> interactive:
 
 
 def _knots_with(count: int, degree: int, knot: float) -> FloatArray:
-    """Clamped uniform knots on [0, 1] with the interior knot nearest 1/2 moved to ``knot``."""
+    """Clamped uniform knots on [0, 1] with the interior knot nearest 1/2 moved to ``knot``.
+
+    From degree 2 on, the knot may merge with an interior neighbour (it snaps onto one within
+    0.005): a double knot, where the curve is only C^(p-2). It keeps 0.02 from the clamped end
+    knots, which already repeat p + 1 times, and at degree 1 (a double knot would break the
+    polyline).
+    """
     t = curves.clamped_knots(count, degree)
     interior = np.arange(degree + 1, count)
     if interior.size:
         j = interior[np.argmin(np.abs(t[interior] - 0.5))]
-        t[j] = np.clip(knot, t[j - 1] + 0.02, t[j + 1] - 0.02)
+        merge_low = degree >= 2 and j - 1 > degree
+        merge_high = degree >= 2 and j + 1 < count
+        low = t[j - 1] + (0.0 if merge_low else 0.02)
+        high = t[j + 1] - (0.0 if merge_high else 0.02)
+        value = float(np.clip(knot, low, high))
+        if merge_low and value - t[j - 1] < 0.005:
+            value = t[j - 1]
+        if merge_high and t[j + 1] - value < 0.005:
+            value = t[j + 1]
+        t[j] = value
     return t
 
 
@@ -958,3 +979,179 @@ def parametric_ball_animation(curve: CurveLike, steps: int = 20, interval: float
 
     animation = FuncAnimation(fig, show, frames=steps + 1, interval=interval, blit=False)
     return animation_html(animation)
+
+
+# --------------------------------------------------------------------------------------------
+# Knot multiplicity: a repeated knot lowers the continuity
+# --------------------------------------------------------------------------------------------
+
+
+def multiplicity_knots(count: int, degree: int, multiplicity: int) -> FloatArray:
+    """Clamped uniform knots on [0, 1] whose ``multiplicity`` interior knots nearest 1/2 merge.
+
+    The merged knots all take the value of the interior knot nearest 1/2, so the knot vector
+    keeps its length ``count + degree + 1`` (the same control points fit it). At a knot of
+    multiplicity ``m`` a B-spline of degree ``p`` is :math:`C^{p-m}` (Piegl and Tiller, *The
+    NURBS Book*, 2.2): each repetition removes one continuous derivative.
+
+    Parameters
+    ----------
+    count : number of control points, at least ``degree + 1 + multiplicity``.
+    degree : ``p >= 1``.
+    multiplicity : ``m``, from 1 (a simple knot) to ``p`` (the curve only C0 there).
+
+    Returns
+    -------
+    ``(count + degree + 1,)`` knots.
+    """
+    for name, value in (("count", count), ("degree", degree), ("multiplicity", multiplicity)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise ValueError(f"{name} must be a positive integer; got {value!r}.")
+    if multiplicity > degree:
+        raise ValueError(
+            f"multiplicity must be at most the degree {degree} (m = p + 1 breaks the curve); "
+            f"got {multiplicity}."
+        )
+    if count < degree + 1 + multiplicity:
+        raise ValueError(
+            f"count must be at least degree + 1 + multiplicity = {degree + 1 + multiplicity} "
+            f"for {multiplicity} interior knots; got {count}."
+        )
+    t = curves.clamped_knots(count, degree)
+    interior = np.arange(degree + 1, count)
+    order = interior[np.argsort(np.abs(t[interior] - 0.5), kind="stable")]
+    t[order[:multiplicity]] = t[order[0]]
+    return np.sort(t)
+
+
+def _middle_knot(knots: FloatArray) -> float:
+    """The interior knot of highest multiplicity nearest 1/2."""
+    values, counts = np.unique(knots, return_counts=True)
+    inside = (values > values[0]) & (values < values[-1])
+    best = inside & (counts == counts[inside].max())
+    return float(values[best][np.argmin(np.abs(values[best] - 0.5))])
+
+
+def _derivative_panels(axes, spline, knot: float, orders: Sequence[int]) -> None:
+    """The x and y components of the spline's derivatives, one axes per order, knot marked."""
+    u = np.linspace(*spline.domain, 801)
+    u = u[np.abs(u - knot) > 1e-9]  # no sample on the knot itself: the jump stays a gap
+    split = [u[u < knot], u[u > knot]]
+    for ax, order in zip(axes, orders, strict=True):
+        for k, (name, color) in enumerate((("x", COLORS["curve"]), ("y", COLORS["second"]))):
+            for side, piece in enumerate(split):
+                values = np.atleast_2d(spline.derivative(piece, order))[:, k]
+                ax.plot(
+                    piece,
+                    values,
+                    color=color,
+                    lw=1.6,
+                    label=f"{name}{chr(39) * order}(u)" if side == 0 else None,
+                )
+        ax.axvline(knot, color=COLORS["highlight"], lw=1, ls=":")
+        ax.set_ylabel(f"order {order}", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.legend(fontsize=7, loc="best", ncol=2)
+    axes[-1].set_xlabel("u")
+
+
+def knot_multiplicity_figure(
+    control_points: ArrayLike | None = None,
+    degree: int = 3,
+    multiplicities: Sequence[int] = (1, 2, 3),
+) -> Figure:
+    """The same control points with the middle knot repeated m times: C^(p-m) there.
+
+    One column per multiplicity ``m``: the curve with its control polygon and the point at the
+    repeated knot (top), then the x and y components of the derivatives of order 1 to ``p``
+    against u, with the knot marked. Order ``p - m + 1`` is the first that jumps at the knot;
+    with ``m = p`` the curve itself has a kink and passes through a control point.
+
+    Parameters
+    ----------
+    control_points : ``(n, 2)`` points (default :data:`MULTIPLICITY_POINTS`).
+    degree : ``p``, 2 to 4.
+    multiplicities : the ``m`` of each column, each from 1 to ``p``.
+
+    Returns
+    -------
+    Figure with ``(p + 1) x len(multiplicities)`` axes.
+    """
+    points = _planar(control_points, MULTIPLICITY_POINTS, "control_points", min_count=4)
+    if (
+        isinstance(degree, bool)
+        or not isinstance(degree, (int, np.integer))
+        or not 2 <= degree <= 4
+    ):
+        raise ValueError(f"degree must be an integer from 2 to 4; got {degree!r}.")
+    multiplicities = list(multiplicities)
+    if not 1 <= len(multiplicities) <= 4:
+        raise ValueError(f"multiplicities must name one to four values; got {multiplicities!r}.")
+    splines = []
+    for m in multiplicities:
+        t = multiplicity_knots(len(points), degree, m)
+        splines.append((m, t, curves.BSpline(points, degree=degree, knots=t)))
+    rows = degree + 1
+    fig, axes = plt.subplots(
+        rows,
+        len(multiplicities),
+        figsize=(3.4 * len(multiplicities), 1.6 * rows + 1.6),
+        squeeze=False,
+        gridspec_kw={"height_ratios": [2.2] + [1] * degree},
+    )
+    for column, (m, t, spline) in enumerate(splines):
+        knot = _middle_knot(t)
+        top = axes[0, column]
+        plot_polygon(top, points)
+        _draw(top, spline, label=f"degree {degree}")
+        top.plot(*spline(knot), "D", color=COLORS["highlight"], ms=7, label=f"C({knot:g}), m = {m}")
+        top.set_title(f"knot u = {knot:g} repeated {m}x: $C^{{{degree - m}}}$", fontsize=10)
+        top.set_xlabel("x", fontsize=8)
+        top.set_ylabel("y", fontsize=8)
+        top.tick_params(labelsize=7)
+        top.legend(fontsize=7, loc="lower center")
+        _derivative_panels(axes[1:, column], spline, knot, range(1, degree + 1))
+        axes[degree - m + 1, column].set_facecolor("#fbeeee")  # the first derivative that jumps
+    fig.suptitle(
+        "a knot of multiplicity m: derivatives up to order p - m stay continuous "
+        "(shaded: the first that jumps)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    return fig
+
+
+def multiplicity_explorer(control_points: ArrayLike | None = None) -> interactive:
+    """One B-spline with sliders for the multiplicity of its middle knot and its degree.
+
+    Above, the curve and the point at the repeated knot; below, the x and y components of its
+    derivatives of order 1 to ``p``. At multiplicity ``m`` the derivatives of order up to
+    ``p - m`` are continuous at the knot and order ``p - m + 1`` jumps (a multiplicity above
+    the degree is cut back to it).
+    """
+    points = _planar(control_points, MULTIPLICITY_POINTS, "control_points", min_count=6)
+
+    def draw(multiplicity: int, degree: int) -> None:
+        m = min(multiplicity, degree, len(points) - degree - 1)
+        t = multiplicity_knots(len(points), degree, m)
+        spline = curves.BSpline(points, degree=degree, knots=t)
+        knot = _middle_knot(t)
+        fig, axes = plt.subplots(
+            degree + 1,
+            1,
+            figsize=(6.5, 2.6 + 1.2 * degree),
+            gridspec_kw={"height_ratios": [2.4] + [1] * degree},
+        )
+        plot_polygon(axes[0], points)
+        _draw(axes[0], spline, label=f"degree {degree}")
+        axes[0].plot(*spline(knot), "D", color=COLORS["highlight"], ms=7, label=f"C({knot:g})")
+        _finish(axes[0], f"middle knot repeated {m}x: $C^{{{degree - m}}}$ there", equal=False)
+        _derivative_panels(axes[1:], spline, knot, range(1, degree + 1))
+        axes[degree - m + 1].set_facecolor("#fbeeee")
+        fig.tight_layout()
+
+    return explore(
+        draw,
+        multiplicity=int_slider(1, 1, 4, description="multiplicity"),
+        degree=int_slider(3, 2, 4, description="degree"),
+    )
