@@ -15,6 +15,7 @@ more (``grading.json`` in the output folder, or the log of an internal error).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -156,14 +157,20 @@ def _fail(command: str, reason: str, status: int = 1) -> int:
 
 
 def _writable(folder: Path) -> str | None:
-    """Why the reports cannot be written into ``folder``, or None when they can."""
-    probe = folder / ".motionlib-write-test"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        probe.write_text("")
-        probe.unlink()
-    except OSError as exc:
-        return f"cannot write the reports to {folder} ({exc.strerror or exc})"
+    """Why the reports cannot be written into ``folder``, or None when they can.
+
+    Creates nothing: a batch that is refused later (by the sandbox's checks) leaves no empty
+    output folder behind.
+    """
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if existing == folder and not folder.is_dir():
+        return f"cannot write the reports to {folder} (it is a file, not a folder)"
+    if not existing.is_dir():
+        return f"cannot write the reports to {folder} ({existing} is a file, not a folder)"
+    if not os.access(existing, os.W_OK | os.X_OK):
+        return f"cannot write the reports to {folder} ({existing} is not writable)"
     return None
 
 
