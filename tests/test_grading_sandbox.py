@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 import uuid
+from contextlib import contextmanager
 from pathlib import Path
 
 import nbformat
@@ -304,27 +305,34 @@ def test_the_solutions_keep_full_marks_beside_two_busy_processes():
         assert result.score == result.max_score, said(result)
 
 
+@contextmanager
+def crowded_cpu(busy: int = 3):
+    """This process (and the kernels it starts) on one CPU shared with ``busy`` busy loops."""
+    before = os.sched_getaffinity(0)
+    cpu = min(before)
+    processes = []
+    try:
+        os.sched_setaffinity(0, {cpu})  # the kernels inherit it
+        for _ in range(busy):
+            processes.append(subprocess.Popen(["sh", "-c", "while :; do :; done"]))
+            os.sched_setaffinity(processes[-1].pid, {cpu})
+        yield
+    finally:
+        os.sched_setaffinity(0, before)
+        for process in processes:
+            process.kill()
+            process.wait()
+
+
 @pytest.mark.slow
 def test_an_answer_that_needs_cpu_keeps_its_points_on_a_crowded_cpu(tmp_path):
     """lerp burns 0.4 s of CPU per call, a third of its 1.2 s limit; its kernel shares one CPU
     with three busy processes, so each call takes about 1.6 s of wall-clock time."""
     burn = "import time\nstart = time.process_time()\nwhile time.process_time() - start < 0.4:\n    pass"
     path = write(make_corpus.notebook({"lerp": make_corpus.body("lerp", burn)}), tmp_path, "cpu")
-    before = os.sched_getaffinity(0)
-    cpu = min(before)
-    busy = []
-    try:
-        os.sched_setaffinity(0, {cpu})  # the kernel inherits it
-        for _ in range(3):
-            busy.append(subprocess.Popen(["sh", "-c", "while :; do :; done"]))
-            os.sched_setaffinity(busy[-1].pid, {cpu})
+    with crowded_cpu():
         limits = Limits(call_timeout=1.2, notebook_timeout=60.0)
         result = grade_all(collect([path]), load_sets(DEMO), limits, jobs=1).results[0]
-    finally:
-        os.sched_setaffinity(0, before)
-        for process in busy:
-            process.kill()
-            process.wait()
     assert scores(result) == {"lerp": 5, "hermite_point": 4, "axis_angle_quaternion": 4}, said(
         result
     )
