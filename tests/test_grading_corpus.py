@@ -98,6 +98,7 @@ EXPECTED = {
     "input_widgets": ("graded", FULL, ["StdinNotImplementedError"]),
     "partial": ("graded", {"lerp": 2, "hermite_point": 4, "axis_angle_quaternion": 1}, []),
     "mutate_inputs": ("graded", FULL, []),
+    "library_answer": ("graded", {**FULL, "lerp": 0}, ["No module named 'motionlib.curves'"]),
 }
 
 

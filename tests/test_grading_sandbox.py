@@ -20,6 +20,7 @@ from motionlib.grading import library
 from motionlib.grading.grader import grade_all
 from motionlib.grading.kernel import Limits, Sandbox
 from motionlib.grading.notebook import NotebookError, load_set, load_sets
+from motionlib.grading.oneanswer import grade_answer, library_answer
 from motionlib.grading.reports import write_reports
 from motionlib.grading.submissions import collect
 
@@ -223,6 +224,27 @@ def test_in_the_jail_the_forbidden_modules_are_not_even_on_disk(easing_only, tmp
     # The control: in plain mode the barrier is only an import hook, and this removes it.
     plain = grade_all(collect([path]), easing_only, FAST, jobs=1, sandbox_mode="plain")
     assert scores(plain.results[0])["lerp"] == 5, said(plain.results[0])
+
+
+def test_grade_answer_grades_one_answer_source_in_the_real_sandbox(tmp_path):
+    """What validate's "library" mutant uses: 0 points unless the set allows the module."""
+    demo = load_sets(DEMO)["00_demo"]
+    body = "from motionlib.curves import Bezier\nreturn Bezier(np.array([p0, p1], dtype=float))(u)"
+    source = library_answer(demo, "lerp", body)
+    assert source.startswith("def lerp(p0, p1, u):\n    from motionlib.curves import Bezier\n")
+    with pytest.raises(ValueError, match="has no exercise 'slerp'"):
+        library_answer(demo, "slerp", body)
+    nb = nbformat.read(DEMO / "00_demo.ipynb", as_version=4)
+    nb.metadata["motionlib"]["modules"] = ["curves"]
+    nbformat.write(nb, tmp_path / "00_demo.ipynb")
+    with_curves = load_set(tmp_path / "00_demo.ipynb")
+    sandbox = Sandbox(FAST)
+    try:
+        assert grade_answer(demo, "lerp", source, sandbox).score == 0
+        assert grade_answer(demo, "lerp", make_corpus.LERP, sandbox).score == 5
+        assert grade_answer(with_curves, "lerp", source, sandbox).score == 5
+    finally:
+        sandbox.close()
 
 
 # ---------------------------------------------------------------- 5. the notebook limit is a cap

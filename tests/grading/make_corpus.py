@@ -325,6 +325,13 @@ def corpus() -> dict[str, nbformat.NotebookNode | str]:
                 + "\n    if isinstance(axis, np.ndarray):\n        axis[:] = 0\n    return out",
             }
         ),
+        # motionlib's own implementation answers lerp; the demo set allows no motionlib module.
+        "library_answer": notebook(
+            {
+                "lerp": "def lerp(p0, p1, u):\n    from motionlib.curves import Bezier\n"
+                "    return Bezier(np.array([p0, p1], dtype=float))(u)"
+            }
+        ),
     }
     # A notebook of the other demo set, and one with its cells damaged.
     other = notebook({}, exercise_set="01_more")
