@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from . import values
+from . import diagnose, redefined, values
 from .calling import call
 from .clock import backstop
 from .compare import COMPARISONS, compare, same_structure
@@ -76,6 +76,11 @@ class CheckOutcome:
     atol: float
     hint: str
     messages: list[str] = field(default_factory=list)  # one per failed case, first few
+    # The diagnoses of the declared mistakes the failed cases agree with (diagnose.py).
+    diagnoses: list[str] = field(default_factory=list)
+    inputs: str = ""  # public checks: the inputs of the first failed case, abbreviated
+    # Hidden checks: the comparison's full messages (with expected values), for grading.json only.
+    details: list[str] = field(default_factory=list)
 
     @property
     def status(self) -> str:
@@ -97,6 +102,8 @@ class ExerciseOutcome:
     name: str
     points: float
     checks: list[CheckOutcome]
+    note: str = ""  # which definition was graded, when the notebook has several
+    mistakes: list[str] = field(default_factory=list)  # the diagnoses the exercise declares
 
     @property
     def score(self) -> float:
@@ -116,7 +123,7 @@ class Result:
 
     id: str
     source: str
-    status: str  # "graded", "unreadable", "unknown set", "error"
+    status: str  # "graded", "unreadable", "unknown set", "error", or a Submission.kind
     message: str = ""
     exercise_set: str | None = None
     title: str = ""
@@ -422,13 +429,23 @@ def judge(planned: Planned, answers: list[tuple[str | None, str | None]]) -> Che
     check = planned.check
     passed = 0
     messages: list[str] = []
+    details: list[str] = []
+    diagnoses: list[str] = []
+    shown = ""
     for index, (text, error) in enumerate(answers):
+        found: list[str] = []
         if error is None:
-            error = _judge_case(planned, index, text)
+            error, detail, found = _judge_case(planned, index, text)
+            if detail and len(details) < 3:
+                details.append(detail[:MAX_MESSAGE])
         if error is None:
             passed += 1
-        elif len(messages) < 3:
+            continue
+        if len(messages) < 3:
             messages.append(error[:MAX_MESSAGE])
+        if not planned.hidden and not shown:
+            shown = diagnose.inputs_text(values.roundtrip(planned.inputs[index]))
+        diagnoses += [d for d in found if d not in diagnoses]
     total = len(answers)
     return CheckOutcome(
         name=check.name,
@@ -443,16 +460,20 @@ def judge(planned: Planned, answers: list[tuple[str | None, str | None]]) -> Che
         atol=check.atol,
         hint=check.hint,
         messages=messages,
+        diagnoses=diagnoses,
+        inputs=shown,
+        details=details,
     )
 
 
-def _judge_case(planned: Planned, index: int, text: str | None) -> str | None:
+def _judge_case(planned: Planned, index: int, text: str | None) -> tuple[str | None, str, list]:
+    """``(message or None, the full message a hidden check keeps from the student, diagnoses)``."""
     if text is None:
-        return "no result came back"
+        return "no result came back", "", []
     try:
         got = values.loads(text)
     except values.EncodingError as exc:
-        return f"returned data the grader cannot read ({exc})"
+        return f"returned data the grader cannot read ({exc})", "", []
     check = planned.check
     expected = planned.expected[index]
     try:
@@ -462,11 +483,22 @@ def _judge_case(planned: Planned, index: int, text: str | None) -> str | None:
                 message = same_structure(expected, got)
                 if message is None:
                     message = check.property(values.roundtrip(planned.inputs[index]), got)
-                return None if message is None else str(message)
-            name = check.compare if check.compare in COMPARISONS else "allclose"
-            return compare(name, expected, got, check.rtol, check.atol)
+                message = None if message is None else str(message)
+            else:
+                name = check.compare if check.compare in COMPARISONS else "allclose"
+                message = compare(name, expected, got, check.rtol, check.atol)
     except Exception as exc:  # odd data a comparison or property did not foresee
-        return f"the result could not be checked ({type(exc).__name__}: {exc})"[:MAX_MESSAGE]
+        return (
+            f"the result could not be checked ({type(exc).__name__}: {exc})"[:MAX_MESSAGE],
+            "",
+            [],
+        )
+    if message is None:
+        return None, "", []
+    found = diagnose.grader_diagnoses(planned, index, got)
+    if planned.hidden and check.property is None:
+        return diagnose.hidden_message(check, expected, got, message), message, found
+    return message, "", found
 
 
 # ------------------------------------------------------------------ one submission, a batch
@@ -497,6 +529,9 @@ def _grade_into(
     sandbox: Sandbox,
     batch_seed: int,
 ) -> None:
+    if submission.kind:  # a row for a file that is not graded (not a notebook, a duplicate)
+        result.status, result.message = submission.kind, f"{submission.source} {submission.error}."
+        return
     if submission.data is None:
         result.status, result.message = "unreadable", f"{submission.source} {submission.error}."
         return
@@ -533,7 +568,13 @@ def _grade_into(
     finally:
         run.close()
     result.exercises = [
-        ExerciseOutcome(n, exercise_set.exercises[n].points, checks)
+        ExerciseOutcome(
+            n,
+            exercise_set.exercises[n].points,
+            checks,
+            redefined.notebook_note(notebook.code_cells, n) or "",
+            [m.diagnosis for m in exercise_set.exercises[n].mistakes],
+        )
         for n, checks in outcomes.items()
     ]
     result.cells = _listed_cells(
