@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 import uuid
+from contextlib import contextmanager
 from pathlib import Path
 
 import nbformat
@@ -19,6 +20,7 @@ from motionlib.grading import library
 from motionlib.grading.grader import grade_all
 from motionlib.grading.kernel import Limits, Sandbox
 from motionlib.grading.notebook import NotebookError, load_set, load_sets
+from motionlib.grading.oneanswer import grade_answer, library_answer
 from motionlib.grading.reports import write_reports
 from motionlib.grading.submissions import collect
 
@@ -224,6 +226,27 @@ def test_in_the_jail_the_forbidden_modules_are_not_even_on_disk(easing_only, tmp
     assert scores(plain.results[0])["lerp"] == 5, said(plain.results[0])
 
 
+def test_grade_answer_grades_one_answer_source_in_the_real_sandbox(tmp_path):
+    """What validate's "library" mutant uses: 0 points unless the set allows the module."""
+    demo = load_sets(DEMO)["00_demo"]
+    body = "from motionlib.curves import Bezier\nreturn Bezier(np.array([p0, p1], dtype=float))(u)"
+    source = library_answer(demo, "lerp", body)
+    assert source.startswith("def lerp(p0, p1, u):\n    from motionlib.curves import Bezier\n")
+    with pytest.raises(ValueError, match="has no exercise 'slerp'"):
+        library_answer(demo, "slerp", body)
+    nb = nbformat.read(DEMO / "00_demo.ipynb", as_version=4)
+    nb.metadata["motionlib"]["modules"] = ["curves"]
+    nbformat.write(nb, tmp_path / "00_demo.ipynb")
+    with_curves = load_set(tmp_path / "00_demo.ipynb")
+    sandbox = Sandbox(FAST)
+    try:
+        assert grade_answer(demo, "lerp", source, sandbox).score == 0
+        assert grade_answer(demo, "lerp", make_corpus.LERP, sandbox).score == 5
+        assert grade_answer(with_curves, "lerp", source, sandbox).score == 5
+    finally:
+        sandbox.close()
+
+
 # ---------------------------------------------------------------- 5. the notebook limit is a cap
 
 
@@ -304,27 +327,34 @@ def test_the_solutions_keep_full_marks_beside_two_busy_processes():
         assert result.score == result.max_score, said(result)
 
 
+@contextmanager
+def crowded_cpu(busy: int = 3):
+    """This process (and the kernels it starts) on one CPU shared with ``busy`` busy loops."""
+    before = os.sched_getaffinity(0)
+    cpu = min(before)
+    processes = []
+    try:
+        os.sched_setaffinity(0, {cpu})  # the kernels inherit it
+        for _ in range(busy):
+            processes.append(subprocess.Popen(["sh", "-c", "while :; do :; done"]))
+            os.sched_setaffinity(processes[-1].pid, {cpu})
+        yield
+    finally:
+        os.sched_setaffinity(0, before)
+        for process in processes:
+            process.kill()
+            process.wait()
+
+
 @pytest.mark.slow
 def test_an_answer_that_needs_cpu_keeps_its_points_on_a_crowded_cpu(tmp_path):
     """lerp burns 0.4 s of CPU per call, a third of its 1.2 s limit; its kernel shares one CPU
     with three busy processes, so each call takes about 1.6 s of wall-clock time."""
     burn = "import time\nstart = time.process_time()\nwhile time.process_time() - start < 0.4:\n    pass"
     path = write(make_corpus.notebook({"lerp": make_corpus.body("lerp", burn)}), tmp_path, "cpu")
-    before = os.sched_getaffinity(0)
-    cpu = min(before)
-    busy = []
-    try:
-        os.sched_setaffinity(0, {cpu})  # the kernel inherits it
-        for _ in range(3):
-            busy.append(subprocess.Popen(["sh", "-c", "while :; do :; done"]))
-            os.sched_setaffinity(busy[-1].pid, {cpu})
+    with crowded_cpu():
         limits = Limits(call_timeout=1.2, notebook_timeout=60.0)
         result = grade_all(collect([path]), load_sets(DEMO), limits, jobs=1).results[0]
-    finally:
-        os.sched_setaffinity(0, before)
-        for process in busy:
-            process.kill()
-            process.wait()
     assert scores(result) == {"lerp": 5, "hermite_point": 4, "axis_angle_quaternion": 4}, said(
         result
     )
