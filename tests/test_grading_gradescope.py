@@ -17,6 +17,8 @@ from pathlib import Path
 import pytest
 
 from motionlib.grading.gradescope import bundle_bytes
+from motionlib.grading.notebook import load_sets
+from motionlib.grading.student import points_text
 
 HERE = Path(__file__).parent / "grading"
 DEMO = HERE / "demo" / "solutions"
@@ -88,7 +90,11 @@ def test_run_autograder_writes_results_json(bundle, tmp_path):
     done, results = run_autograder(root)
     assert done.returncode == 0, done.stderr
     assert results["score"] == 7
-    assert results["output_format"] == "md" and "public checks 5 / 6" in results["output"]
+    demo = load_sets(DEMO)["00_demo"].exercises.values()
+    public = sum(t["score"] for t in results["tests"] if t["visibility"] == "visible")
+    public_max = points_text(sum(e.public_points for e in demo))
+    assert results["output_format"] == "md"
+    assert f"public checks {points_text(public)} / {public_max}" in results["output"]
     assert results["extra_data"]["sandbox"] == "jail"
     tests = results["tests"]
     assert sum(t["max_score"] for t in tests) == 13 and sum(t["score"] for t in tests) == 7
@@ -107,7 +113,8 @@ def test_run_autograder_writes_results_json(bundle, tmp_path):
     }
     for t in hidden:
         assert t["name"].split(": ", 1)[1] not in results["output"]
-    assert "Hidden checks worth 7 more points" in results["output"]
+    hidden_max = points_text(sum(e.hidden_points for e in demo))
+    assert f"Hidden checks worth {hidden_max} more points" in results["output"]
 
 
 def test_run_autograder_with_hostile_and_missing_submissions(bundle, tmp_path):
