@@ -473,3 +473,20 @@ def test_the_grader_names_the_graded_definition():
     cells.append(Cell(9, "code", "def f(x):\n    return -x"))
     assert notebook_note(cells, "f").endswith("in cell 10; the definitions differ.")
     assert notebook_note(cells[:2], "f") is None
+
+
+def test_giveaways_in_a_set_without_kinds_are_notes_not_problems(tmp_path):
+    nb = nbformat.read(DEMO / "00_demo.ipynb", as_version=4)
+    for cell in nb.cells:
+        cell.source = cell.source.replace('    kind="warm-up",\n', "")
+    nb.cells[12].source = nb.cells[12].source.replace(
+        'hint="The quaternion holds half the angle."', 'hint="Expect w = 0.7071 here."'
+    )
+    nbformat.write(nb, tmp_path / "00_demo.ipynb")
+    report = _report(load_set(tmp_path / "00_demo.ipynb"))
+    assert report.ok, report.problems
+    assert any(
+        n.startswith("the hint of check 'quarter turn about z'")
+        and n.endswith("(a problem once the set declares kinds)")
+        for n in report.notes
+    ), report.notes

@@ -45,6 +45,8 @@ def definitions(sources: Sequence[str], name: str) -> list[tuple[int, str]]:
     """``(position, code)`` of each source that defines ``name`` at top level, in order."""
     found = []
     for position, source in enumerate(sources):
+        if name not in source:  # most cells: nothing to parse
+            continue
         code = _definition(source, name)
         if code is not None:
             found.append((position, code))

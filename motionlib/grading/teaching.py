@@ -12,7 +12,8 @@ For every exercise of a set:
    a course set needs at least :data:`GOAL` of them;
 4. no hint or diagnosis gives the answer away: none contains a number printed in a public
    expected value (three or more significant digits, or a run of three numbers of one expected
-   array) that is not also in the public inputs, nor a line of the reference's code;
+   array) that is not also in the public inputs, nor a line of the reference's code (a problem
+   in a course set, a note in a set that declares no kinds);
 5. every declared variant (another correct answer) gets full marks on every public and hidden
    check, for each pseudo-student's inputs.
 
@@ -82,7 +83,11 @@ def check_teaching(exercise_set: ExerciseSet, report: Any) -> None:
                     f"mistake {mistake.name} of {exercise.name} gets no diagnosis of its own on "
                     f"the public checks ({why})"
                 )
-        report.problems += giveaways(exercise_set, exercise, document)
+        found = giveaways(exercise_set, exercise, document)
+        if course:
+            report.problems += found
+        else:  # an old-style set (no kinds): reported, not yet enforced
+            report.notes += [f"{p} (a problem once the set declares kinds)" for p in found]
         report.problems += _check_variants(exercise, plans)
     if total:
         share = own / total
