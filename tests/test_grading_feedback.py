@@ -490,3 +490,21 @@ def test_giveaways_in_a_set_without_kinds_are_notes_not_problems(tmp_path):
         and n.endswith("(a problem once the set declares kinds)")
         for n in report.notes
     ), report.notes
+
+
+@pytest.mark.parametrize(
+    "anchor, heading, same",
+    [
+        ("7.-Hermite-curves", "## 7. Hermite curves", True),  # JupyterLab's anchor
+        ("Hermite curves", "### 7. Hermite curves", True),
+        ("9.-Catmull-Rom-splines", "## 9. Catmull-Rom splines", True),
+        ("5.-Constant-acceleration:-the-parabolic-ease", "## 5. Constant acceleration: the "
+         "parabolic ease", True),  # fmt: skip
+        ("Hermite", "## 7. Hermite curves", False),
+        ("8.-Bezier-curves", "## 7. Hermite curves", False),
+    ],
+)
+def test_a_lesson_anchor_names_its_heading(anchor, heading, same):
+    from motionlib.grading.teaching import _heading_key
+
+    assert (_heading_key(anchor) == _heading_key(heading)) is same

@@ -119,9 +119,11 @@ def _check_declarations(exercise_set: ExerciseSet, exercise: Exercise, report: A
 
 
 def _heading_key(text: str) -> str:
-    text = text.strip().lstrip("#").strip().lower()
+    """A heading or an anchor ("7.-Hermite-curves", JupyterLab's form) without its numbering,
+    case, hyphens and underscores: "## 7. Hermite curves" and that anchor give the same key."""
+    text = re.sub(r"[-_]", " ", text.strip().lstrip("#").strip().lower())
     text = re.sub(r"^\d+(\.\d+)*\.?\s+", "", text)
-    return " ".join(re.sub(r"[-_]", " ", text).split())
+    return " ".join(text.split())
 
 
 def _lesson_problem(solutions: Path, lesson: str) -> str | None:
