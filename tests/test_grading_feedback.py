@@ -498,8 +498,11 @@ def test_giveaways_in_a_set_without_kinds_are_notes_not_problems(tmp_path):
         ("7.-Hermite-curves", "## 7. Hermite curves", True),  # JupyterLab's anchor
         ("Hermite curves", "### 7. Hermite curves", True),
         ("9.-Catmull-Rom-splines", "## 9. Catmull-Rom splines", True),
-        ("5.-Constant-acceleration:-the-parabolic-ease", "## 5. Constant acceleration: the "
-         "parabolic ease", True),  # fmt: skip
+        (
+            "5.-Constant-acceleration:-the-parabolic-ease",
+            "## 5. Constant acceleration: the parabolic ease",
+            True,
+        ),
         ("Hermite", "## 7. Hermite curves", False),
         ("8.-Bezier-curves", "## 7. Hermite curves", False),
     ],
