@@ -9,6 +9,8 @@
 ``students/<id>/results.json``   the same in Gradescope's ``results.json`` format
 ``grading.json``                 every check of every submission with its seed and outcome, the
                                  batch seed, the limits and the sandbox used
+``mistakes.md``                  what the class got wrong: per exercise, how many students made
+                                 each diagnosed mistake (:mod:`motionlib.grading.classreport`)
 ===============================  ===============================================================
 """
 
@@ -24,7 +26,10 @@ from typing import Any
 
 import motionlib
 
+from .classreport import mistakes_markdown
 from .grader import Batch, CheckOutcome, Result
+from .redact import student_summary
+from .roster import roster_rows
 from .student import points_text
 
 
@@ -62,18 +67,26 @@ def feedback(result: Result) -> str:
         lines += [
             f"## {exercise.name}: {points_text(exercise.score)} / {points_text(exercise.points)}",
             "",
+            *([f"Note: {_clean(exercise.note)}", ""] if exercise.note else []),
             "| check | kind | points | result |",
             "|---|---|---|---|",
         ]
         for check in exercise.checks:
             kind = "hidden" if check.hidden else "public"
-            verdict = "passed" if check.status == "passed" else _clean(check.summary)
+            verdict = "passed" if check.status == "passed" else _clean(student_summary(check))
             points = f"{points_text(check.score)} / {points_text(check.points)}"
             lines.append(f"| {_clean(check.name)} | {kind} | {points} | {verdict} |")
-        hints = [c for c in exercise.checks if c.status != "passed" and c.hint]
-        if hints:
-            lines.append("")
-            lines += [f"- Hint ({_clean(c.name)}): {_clean(c.hint)}" for c in hints]
+        notes = []
+        for c in exercise.checks:
+            if c.status == "passed":
+                continue
+            if c.inputs:
+                notes.append(f"- Inputs ({_clean(c.name)}): {_clean(c.inputs)}")
+            notes += [f"- **Diagnosis** ({_clean(c.name)}): {_clean(d)}" for d in c.diagnoses]
+            if c.hint:
+                notes.append(f"- Hint ({_clean(c.name)}): {_clean(c.hint)}")
+        if notes:
+            lines += ["", *notes]
         lines.append("")
     troubled = [c for c in result.cells if c.status != "ok"]
     if troubled:
@@ -84,9 +97,13 @@ def feedback(result: Result) -> str:
 
 
 def _test(result: Result, exercise: str, check: CheckOutcome) -> dict[str, Any]:
-    output = "passed" if check.status == "passed" else check.summary
-    if check.status != "passed" and check.hint:
-        output += f"\nHint: {check.hint}"
+    output = "passed" if check.status == "passed" else student_summary(check)
+    if check.status != "passed":
+        if check.inputs:
+            output += f"\nInputs: {check.inputs}"
+        output += "".join(f"\nDiagnosis: {d}" for d in check.diagnoses)
+        if check.hint:
+            output += f"\nHint: {check.hint}"
     return {
         "name": f"{exercise}: {check.name}",
         "score": _round(check.score),
@@ -118,28 +135,43 @@ def gradescope(result: Result) -> dict[str, Any]:
     }
 
 
+#: First characters that make a spreadsheet read a cell as a formula (or hide its start).
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
+def spreadsheet_safe(text: str) -> str:
+    """``text`` as a CSV cell that a spreadsheet shows as text, never runs as a formula.
+
+    A cell beginning with ``=``, ``+``, ``-``, ``@``, a tab or a carriage return gets a leading
+    apostrophe, as OWASP's "CSV injection" advice says; other text is unchanged.
+    """
+    return f"'{text}" if text.startswith(FORMULA_STARTS) else text
+
+
 def gradebook(results: list[Result]) -> str:
-    """``grades.csv``: one row per student, a column per exercise (of every set graded)."""
+    """``grades.csv``: one row per student, a column per exercise (of every set graded).
+
+    Every cell passes through :func:`spreadsheet_safe` (ids and sets come from file names).
+    """
     columns: list[str] = []
     for result in results:
         for exercise in result.exercises:
             if exercise.name not in columns:
                 columns.append(exercise.name)
     buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
+    writer = csv.writer(buffer, lineterminator="\r\n")  # RFC 4180; a CR in a cell is quoted
     writer.writerow(["student", "exercise_set", "status", *columns, "total", "max_total"])
     for result in results:
         scores = {e.name: points_text(e.score) for e in result.exercises}
-        writer.writerow(
-            [
-                result.id,
-                result.exercise_set or "",
-                result.status,
-                *(scores.get(c, "") for c in columns),
-                points_text(result.score),
-                points_text(result.max_score),
-            ]
-        )
+        row = [
+            result.id,
+            result.exercise_set or "",
+            result.status,
+            *(scores.get(c, "") for c in columns),
+            points_text(result.score),
+            points_text(result.max_score),
+        ]
+        writer.writerow([spreadsheet_safe(cell) for cell in row])
     return buffer.getvalue()
 
 
@@ -185,14 +217,20 @@ def machine_report(batch: Batch) -> dict[str, Any]:
     }
 
 
+#: Rows of files that are not submissions to grade (see :class:`~.submissions.Submission`).
+NOT_GRADED = ("not a notebook", "unsafe path", "duplicate")
+
+
 def summary_numbers(results: list[Result]) -> dict[str, Any]:
     graded = _scored(results)
     mean = sum(r.score for r in graded) / len(graded) if graded else 0.0
     mean_max = sum(r.max_score for r in graded) / len(graded) if graded else 0.0
+    skipped = sum(r.status in NOT_GRADED for r in results)
     return {
         "submissions": len(results),
         "graded": len(graded),
-        "failed_to_run": len(results) - len(graded),
+        "failed_to_run": len(results) - len(graded) - skipped,
+        "not_graded": skipped,
         "grader_errors": sum(r.status == "error" for r in results),
         "mean_score": round(mean, 4),
         "mean_max_score": round(mean_max, 4),
@@ -209,13 +247,23 @@ def summary_line(results: list[Result]) -> str:
     if numbers["mean_max_score"]:
         percent = 100 * numbers["mean_score"] / numbers["mean_max_score"]
         text += f" / {points_text(numbers['mean_max_score'])} ({percent:.0f}%)"
+    if numbers["not_graded"]:
+        count = numbers["not_graded"]
+        text += (
+            f"; {count} file{'s' if count != 1 else ''} not graded (not notebooks, duplicates "
+            "or unsafe zip paths: see grades.csv)"
+        )
     if numbers["grader_errors"]:
         text += f"; {numbers['grader_errors']} could not be graded because of a grader error"
     return text
 
 
-def write_reports(batch: Batch, out: str | Path) -> list[Path]:
-    """Write every report of ``batch`` into ``out``; returns the files written."""
+def write_reports(batch: Batch, out: str | Path, roster: list[str] | None = None) -> list[Path]:
+    """Write every report of ``batch`` into ``out``; returns the files written.
+
+    With a ``roster`` (student ids), ``grades.csv`` has one row per roster student
+    (:func:`motionlib.grading.roster.roster_rows`), ``missing`` for those who handed in nothing.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
@@ -232,8 +280,17 @@ def write_reports(batch: Batch, out: str | Path) -> list[Path]:
             json.dumps(gradescope(result), indent=1) + "\n", encoding="utf-8"
         )
         written += [folder / "feedback.md", folder / "results.json"]
-    (out / "grades.csv").write_text(gradebook(batch.results), encoding="utf-8")
+    rows = batch.results if roster is None else roster_rows(batch.results, roster)
+    (out / "grades.csv").write_text(gradebook(rows), encoding="utf-8")
+    (out / "mistakes.md").write_text(mistakes_markdown(batch.results), encoding="utf-8")
+    machine = machine_report(batch)
+    if roster is not None:
+        machine["roster"] = {
+            "students": len(roster),
+            "missing": [r.id for r in rows if r.status == "missing"],
+            "not_on_roster": [r.id for r in rows[len(roster) :]],
+        }
     (out / "grading.json").write_text(
-        json.dumps(machine_report(batch), indent=1, default=str) + "\n", encoding="utf-8"
+        json.dumps(machine, indent=1, default=str) + "\n", encoding="utf-8"
     )
-    return [*written, out / "grades.csv", out / "grading.json"]
+    return [*written, out / "grades.csv", out / "mistakes.md", out / "grading.json"]
