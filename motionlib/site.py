@@ -20,9 +20,12 @@ Offline means that no page loads a script, a style sheet, a font or an image fro
 machine: nbconvert's references to require.js, the widget manager, mermaid and MathJax on CDNs
 are taken out of the template, MathJax is served from ``static/``, and matplotlib's animation
 buttons get Unicode symbols instead of Font Awesome. JavaScript animations
-(``FuncAnimation.to_jshtml``) keep their inline scripts, so they play in the page. A widget
-needs a running kernel, so each widget is replaced by a note that names its notebook, followed by
-the picture the widget showed at its initial values. The build ends by scanning every page; a
+(``FuncAnimation.to_jshtml``) keep their inline scripts, so they play in the page. The kernels
+run with ``MOTIONLIB_VIZ=site``, so every ``motionlib.viz`` explorer draws a picture for each of
+a few steps of each slider (the others at their starting values) and shows them under real
+sliders of the page, labelled as precomputed. Any other widget needs a running kernel, so it is
+replaced by a note that names its notebook, followed by the picture it showed at its initial
+values. The build ends by scanning every page; a
 page that would still fetch something from the internet is an error, not a silent gap.
 
 The site is built in a temporary folder beside ``DIR`` and moved into place only when every
@@ -304,6 +307,8 @@ async def _execute(path: Path, timeout: int):
 
     notebook = nbformat.read(path, as_version=4)
     env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    # Explorers show precomputed pictures under page sliders (motionlib.viz._precomputed).
+    env["MOTIONLIB_VIZ"] = "site"
     client = notebook_client_class()(
         notebook,
         timeout=timeout,

@@ -9,6 +9,7 @@ lesson is built for real (a kernel runs it, a few seconds).
 from __future__ import annotations
 
 import html
+import json
 import re
 from html.parser import HTMLParser
 from pathlib import Path
@@ -420,11 +421,19 @@ def test_build_writes_an_offline_site_and_never_touches_the_notebooks(course, tm
     assert styles == ["../static/site.css"]
 
     assert "widget-view+json" not in page and "widget-state+json" not in page
-    assert page.count("This slider needs a running kernel") == 1
-    # the slider's first picture, captured by its Output widget, follows the note
-    after_note = page.split("This slider needs a running kernel", 1)[1]
-    assert "the picture at its initial values" in after_note.split("</div>", 1)[0]
-    assert re.search(r"<img[^>]+src=\"data:image/png;base64,", after_note.split("_anim_img")[0])
+    # the explorer is precomputed: a picture per step of its slider, under a slider of the page
+    assert "a running kernel" not in page
+    assert page.count('class="ml-precomputed"') == 1
+    player = page.split('class="ml-precomputed"', 1)[1].split("_anim_img")[0]
+    assert "Precomputed pictures" in player
+    ranges = [a for tag, a in tags(player) if tag == "input" and a.get("type") == "range"]
+    data = json.loads(
+        player.split('<script type="application/json">', 1)[1].split("</script>", 1)[0]
+    )
+    # a slider from 0 to 2 in steps of 0.01 shows 11 of its values, 1.0 (the start) among them
+    assert len(ranges) == 1 and ranges[0]["max"] == "10" and data["labels"][0][5] == "1.00"
+    assert len(set(data["pictures"])) == 11
+    assert re.search(r"<img[^>]+src=\"data:image/png;base64,", player)
     assert 'id="_anim_img' in page and "Next frame" in page
     assert "1.414214" in page  # the printed output is in the page
     assert "$$\\int_0^1" in page  # the maths is left for MathJax to typeset

@@ -7,12 +7,14 @@ static page or a notebook without a running kernel.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import Animation
+
+from ._explorer import live_explore, live_mode, site_mode
 
 #: A colour per role, so that every lesson draws keys, curves and control polygons alike.
 COLORS = {
@@ -80,14 +82,42 @@ def int_slider(value: int, low: int, high: int, step: int = 1, description: str 
     )
 
 
-def explore(draw: Callable[..., Any], **controls: Any):
+def explore(draw: Callable[..., Any], drag_points: Sequence[np.ndarray] = (), **controls: Any):
     """Show ``draw(**values)`` under its controls; every change redraws the figure.
 
-    ``draw`` makes a figure with matplotlib; the figure is shown (and closed) after each call,
-    so that exactly one picture sits under the sliders. The panel is displayed once, here;
-    the returned ``interactive`` widget (for tests and for reading ``.children``) does not
-    display itself again when it is the last expression of a cell.
+    ``draw`` makes a figure with matplotlib. In a kernel with a browser on the other end (see
+    :func:`motionlib.viz.live_mode`) it draws into one live ipympl canvas, cleared before each
+    call; otherwise the figure is shown as an inline PNG (and closed) after each call, so that
+    exactly one picture sits under the sliders. The panel is displayed once, here; the returned
+    panel does not display itself again when it is the last expression of a cell.
+
+    ``drag_points``: ``(n, 2)`` arrays that ``draw`` reads and draws in its first axes; in a live
+    kernel the mouse drags their points (the array is changed in place) and the figure follows.
     """
+    if live_mode():
+        return live_explore(draw, drag_points, **controls)
+    if site_mode():
+        return _precomputed_panel(draw, **controls)
+    return static_panel(draw, **controls)
+
+
+def _precomputed_panel(draw: Callable[..., Any], **controls: Any):
+    """:func:`explore` on the static site: a picture per slider step, no widget."""
+    from ._precomputed import show_player
+
+    def render(values: dict[str, Any]):
+        plt.close("all")
+        draw(**values)
+        return plt.gcf()
+
+    try:
+        return show_player(render, controls)
+    finally:
+        plt.close("all")
+
+
+def static_panel(draw: Callable[..., Any], **controls: Any):
+    """The ``ipywidgets.interactive`` panel of :func:`explore` (inline PNG after each call)."""
     import ipywidgets as widgets
     from IPython.display import display
 

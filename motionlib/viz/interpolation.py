@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike
 from .. import curves
 from .._validate import FloatArray, as_order, as_parameter, as_points, as_scalar, shape_output
 from ._common import COLORS, animation_html, explore, figure, float_slider, int_slider, plot_polygon
+from ._explorer import Draggable, explorer
 
 if TYPE_CHECKING:
     from IPython.display import HTML
@@ -92,6 +93,10 @@ def _keys(ax, points: FloatArray, label: str | None = "keys", **style: Any):
     return ax.plot(points[:, 0], points[:, 1], "o", ms=7, zorder=4, label=label, **style)[0]
 
 
+#: The style of tangent arrows (the colour is added per arrow).
+_ARROW = {"arrowstyle": "-|>", "lw": 1.8, "shrinkA": 0, "shrinkB": 0}
+
+
 def _arrow(ax, start: ArrayLike, vector: ArrayLike, color: str) -> None:
     """An arrow in data units; the axes' limits are widened to contain it."""
     start = np.asarray(start, dtype=float)
@@ -100,7 +105,7 @@ def _arrow(ax, start: ArrayLike, vector: ArrayLike, color: str) -> None:
         "",
         xy=tuple(end),
         xytext=tuple(start),
-        arrowprops={"arrowstyle": "-|>", "color": color, "lw": 1.8, "shrinkA": 0, "shrinkB": 0},
+        arrowprops=_ARROW | {"color": color},
     )
     ax.update_datalim(np.array([start, end]))
     ax.autoscale_view()
@@ -558,25 +563,44 @@ def curve_explorer(
     points = _planar(points, KEYS, "points")
     original = _make(kind, points, dict(options))  # fails now, not in a slider callback
     interpolating = kind in _INTERPOLATING
+    base = points.copy()  # where the points are before dx, dy; the mouse moves these
+    sliders = {
+        "dx": float_slider(0.0, -2.0, 2.0, 0.1, "dx"),
+        "dy": float_slider(0.0, -2.0, 2.0, 0.1, "dy"),
+        "point": int_slider(len(points) // 2, 0, len(points) - 1, description="point"),
+    }
 
-    def draw(dx: float, dy: float, point: int) -> None:
-        moved = points.copy()
-        moved[point] += (dx, dy)
-        _, ax = figure(6, 3.6)
+    def pick(i: int) -> None:
+        # The point picked up by the mouse becomes the slider's point; the offsets of the point
+        # the sliders moved so far stay where they put it.
+        base[sliders["point"].value] += (sliders["dx"].value, sliders["dy"].value)
+        sliders["dx"].value = sliders["dy"].value = 0.0
+        sliders["point"].value = i
+
+    def setup(fig):
+        ax = fig.add_subplot()
         _draw(ax, original, color=COLORS["control"], lw=1.2, ls="--", label="before")
-        if not interpolating:
-            _polygon(ax, moved)
-        _draw(ax, _make(kind, moved, dict(options)), label=kind)
-        _keys(ax, moved, label="keys" if interpolating else "control points")
-        ax.plot(*moved[point], "o", color=COLORS["highlight"], ms=11, zorder=5, label="moved")
-        _finish(ax, f"{kind}: moving point {point}", around=points, margin=2.2)
+        polygon = None if interpolating else _polygon(ax, points)
+        line = _draw(ax, original, label=kind)
+        keys = _keys(ax, points, label="keys" if interpolating else "control points")
+        (mark,) = ax.plot(
+            *points[0], "o", color=COLORS["highlight"], ms=11, zorder=5, label="moved"
+        )
+        _finish(ax, kind, around=points, margin=2.2)
 
-    return explore(
-        draw,
-        dx=float_slider(0.0, -2.0, 2.0, 0.1, "dx"),
-        dy=float_slider(0.0, -2.0, 2.0, 0.1, "dy"),
-        point=int_slider(len(points) // 2, 0, len(points) - 1, description="point"),
-    )
+        def update(dx: float, dy: float, point: int) -> None:
+            moved = base.copy()
+            moved[point] += (dx, dy)
+            line.set_data(*_samples(_make(kind, moved, dict(options)))[1].T)
+            if polygon is not None:
+                polygon.set_data(*moved.T)
+            keys.set_data(*moved.T)
+            mark.set_data(moved[point : point + 1].T)
+            ax.set_title(f"{kind}: moving point {point}")
+
+        return update, [Draggable(base, ax, pick)]
+
+    return explorer(setup, (6, 3.6), **sliders)
 
 
 def hermite_explorer(start: ArrayLike = (0.0, 0.0), end: ArrayLike = (4.0, 0.0)) -> interactive:
@@ -590,23 +614,41 @@ def hermite_explorer(start: ArrayLike = (0.0, 0.0), end: ArrayLike = (4.0, 0.0))
     curve written as a Bezier curve.
     """
     p = as_points([start, end], "start and end", dims=(2,))
+    frame = p.copy()  # the box the axes show stays put while the mouse moves the keys
 
-    def draw(angle0: float, length0: float, angle1: float, length1: float) -> None:
+    def tangents(angle0: float, length0: float, angle1: float, length1: float):
         a0, a1 = np.radians([angle0, angle1])
-        t0 = length0 * np.array([np.cos(a0), np.sin(a0)])
-        t1 = length1 * np.array([np.cos(a1), np.sin(a1)])
-        segment = curves.Hermite(p, [t0, t1])
-        _, ax = figure(6, 3.6)
-        _draw(ax, segment, label="P(u)")
-        _arrow(ax, p[0], t0 / 3, COLORS["second"])  # leaves P0
-        _arrow(ax, p[1] - t1 / 3, t1 / 3, COLORS["third"])  # arrives at P1
-        _keys(ax, p, label="P0, P1")
+        return (
+            length0 * np.array([np.cos(a0), np.sin(a0)]),
+            length1 * np.array([np.cos(a1), np.sin(a1)]),
+        )
+
+    def setup(fig):
+        ax = fig.add_subplot()
+        t0, t1 = tangents(60.0, 6.0, -60.0, 6.0)
+        curve = _draw(ax, curves.Hermite(p, [t0, t1]), label="P(u)")
+        arrows = [
+            ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=_ARROW | {"color": c})
+            for c in (COLORS["second"], COLORS["third"])
+        ]
+        keys = _keys(ax, p, label="P0, P1")
         ax.plot([], [], color=COLORS["second"], label="P'0 / 3")
         ax.plot([], [], color=COLORS["third"], label="P'1 / 3")
-        _finish(ax, "Hermite segment", around=p, margin=3.5)
+        _finish(ax, "Hermite segment", around=frame, margin=3.5)
 
-    return explore(
-        draw,
+        def update(angle0: float, length0: float, angle1: float, length1: float) -> None:
+            t0, t1 = tangents(angle0, length0, angle1, length1)
+            curve.set_data(*_samples(curves.Hermite(p, [t0, t1]))[1].T)
+            for arrow, start, vector in ((arrows[0], p[0], t0), (arrows[1], p[1] - t1 / 3, t1)):
+                arrow.set_position(tuple(start))  # leaves P0 / arrives at P1
+                arrow.xy = tuple(start + vector / 3)
+            keys.set_data(*p.T)
+
+        return update, [Draggable(p, ax)]
+
+    return explorer(
+        setup,
+        (6, 3.6),
         angle0=float_slider(60.0, -180.0, 180.0, 5.0, "angle P'0"),
         length0=float_slider(6.0, 0.0, 12.0, 0.5, "|P'0|"),
         angle1=float_slider(-60.0, -180.0, 180.0, 5.0, "angle P'1"),
@@ -620,15 +662,17 @@ def de_casteljau_explorer(control_points: ArrayLike | None = None) -> interactiv
     The control point that ``dx`` and ``dy`` move is circled.
     """
     points = _planar(control_points, BEZIER_POINTS, "control_points")
+    base = points.copy()  # the mouse moves these (in a live kernel); dx, dy move one further
 
     def draw(u: float, point: int, dx: float, dy: float) -> None:
-        moved = points.copy()
+        moved = base.copy()
         moved[point] += (dx, dy)
         fig = de_casteljau_figure(moved, u, around=points)
         fig.axes[0].plot(*moved[point], "o", mfc="none", mec=COLORS["highlight"], ms=13, mew=2)
 
     return explore(
         draw,
+        drag_points=[base],
         u=float_slider(0.3, 0.0, 1.0, 0.01, "u"),
         point=int_slider(1, 0, len(points) - 1, description="point"),
         dx=float_slider(0.0, -2.0, 2.0, 0.1, "dx"),
@@ -647,17 +691,31 @@ def catmull_rom_explorer(points: ArrayLike | None = None) -> interactive:
     if np.any(np.linalg.norm(np.diff(points, axis=0), axis=1) == 0):
         raise ValueError("points must not repeat consecutively (alpha > 0 needs distinct keys).")
     uniform = curves.CatmullRom(points)
+    keys = points.copy()  # the mouse moves these
 
-    def draw(tension: float, alpha: float) -> None:
-        _, ax = figure(6, 3.6)
-        _draw(ax, uniform, color=COLORS["control"], lw=1.2, ls="--", label="uniform, tension 0")
-        curve = curves.CatmullRom(points, alpha=alpha, tension=tension)
-        _draw(ax, curve, label=f"alpha {alpha:.2f}, tension {tension:.2f}")
-        _keys(ax, points)
+    def setup(fig):
+        ax = fig.add_subplot()
+        reference = _draw(ax, uniform, color=COLORS["control"], lw=1.2, ls="--")
+        reference.set_label("uniform, tension 0")
+        line = _draw(ax, uniform, label="alpha 0.00, tension 0.00")
+        dots = _keys(ax, points)
         _finish(ax, "Catmull-Rom")
+        ax.set_xlim(*ax.get_xlim())  # fixed, so that dragging a key does not rescale the axes
+        ax.set_ylim(*ax.get_ylim())
+        label = ax.get_legend().get_texts()[1]
 
-    return explore(
-        draw,
+        def update(tension: float, alpha: float) -> None:
+            curve = curves.CatmullRom(keys, alpha=alpha, tension=tension)
+            line.set_data(*_samples(curve)[1].T)
+            reference.set_data(*_samples(curves.CatmullRom(keys))[1].T)
+            dots.set_data(*keys.T)
+            label.set_text(f"alpha {alpha:.2f}, tension {tension:.2f}")
+
+        return update, [Draggable(keys, ax)]
+
+    return explorer(
+        setup,
+        (6, 3.6),
         tension=float_slider(0.0, -1.0, 1.0, 0.05, "tension"),
         alpha=float_slider(0.0, 0.0, 1.0, 0.05, "alpha"),
     )
@@ -677,30 +735,54 @@ def kochanek_bartels_explorer(points: ArrayLike | None = None) -> interactive:
     """
     points = _planar(points, KEYS, "points", min_count=3)
     n = len(points)
-    reference = curves.CatmullRom(points)
+    keys = points.copy()  # the mouse moves these
+    sliders = {
+        "tension": float_slider(0.0, -1.0, 1.0, 0.05, "tension"),
+        "continuity": float_slider(0.0, -1.0, 1.0, 0.05, "continuity"),
+        "bias": float_slider(0.0, -1.0, 1.0, 0.05, "bias"),
+        "key": int_slider(2, 0, n - 1, description="key"),
+    }
 
-    def draw(tension: float, continuity: float, bias: float, key: int) -> None:
-        parameters = np.zeros((3, n))
-        parameters[:, key] = tension, continuity, bias
-        curve = curves.KochanekBartels(points, *parameters)
-        _, ax = figure(6.5, 3.8)
-        _draw(ax, reference, color=COLORS["control"], lw=1.2, ls="--", label="Catmull-Rom")
-        _draw(ax, curve, label="Kochanek-Bartels")
-        _arrow(ax, points[key] - curve.incoming[key] / 3, curve.incoming[key] / 3, COLORS["second"])
-        _arrow(ax, points[key], curve.outgoing[key] / 3, COLORS["third"])
+    def pick(i: int) -> None:
+        sliders["key"].value = i  # the key picked up is the one whose parameters the sliders set
+
+    def setup(fig):
+        ax = fig.add_subplot()
+        catmull = curves.CatmullRom(points)
+        reference = _draw(ax, catmull, color=COLORS["control"], lw=1.2, ls="--")
+        reference.set_label("Catmull-Rom")
+        line = _draw(ax, catmull, label="Kochanek-Bartels")
+        arrows = [
+            ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=_ARROW | {"color": c})
+            for c in (COLORS["second"], COLORS["third"])
+        ]
         ax.plot([], [], color=COLORS["second"], label="incoming / 3")
         ax.plot([], [], color=COLORS["third"], label="outgoing / 3")
-        _keys(ax, points)
-        ax.plot(*points[key], "o", color=COLORS["highlight"], ms=11, zorder=5, label=f"key {key}")
-        _finish(ax, f"t = {tension:.2f}, c = {continuity:.2f}, b = {bias:.2f}", around=points)
+        dots = _keys(ax, points)
+        (mark,) = ax.plot(*points[0], "o", color=COLORS["highlight"], ms=11, zorder=5)
+        mark.set_label("key")
+        _finish(ax, "Kochanek-Bartels", around=points)
+        label = ax.get_legend().get_texts()[-1]
 
-    return explore(
-        draw,
-        tension=float_slider(0.0, -1.0, 1.0, 0.05, "tension"),
-        continuity=float_slider(0.0, -1.0, 1.0, 0.05, "continuity"),
-        bias=float_slider(0.0, -1.0, 1.0, 0.05, "bias"),
-        key=int_slider(2, 0, n - 1, description="key"),
-    )
+        def update(tension: float, continuity: float, bias: float, key: int) -> None:
+            parameters = np.zeros((3, n))
+            parameters[:, key] = tension, continuity, bias
+            curve = curves.KochanekBartels(keys, *parameters)
+            line.set_data(*_samples(curve)[1].T)
+            reference.set_data(*_samples(curves.CatmullRom(keys))[1].T)
+            incoming, outgoing = curve.incoming[key] / 3, curve.outgoing[key] / 3
+            arrows[0].set_position(tuple(keys[key] - incoming))  # arrives at the key
+            arrows[0].xy = tuple(keys[key])
+            arrows[1].set_position(tuple(keys[key]))  # leaves it
+            arrows[1].xy = tuple(keys[key] + outgoing)
+            dots.set_data(*keys.T)
+            mark.set_data(keys[key : key + 1].T)
+            label.set_text(f"key {key}")
+            ax.set_title(f"t = {tension:.2f}, c = {continuity:.2f}, b = {bias:.2f}")
+
+        return update, [Draggable(keys, ax, pick)]
+
+    return explorer(setup, (6.5, 3.8), **sliders)
 
 
 def parabolas(
@@ -747,9 +829,10 @@ def blended_parabolas_explorer(points: ArrayLike | None = None) -> interactive:
     points ``R(s)`` and ``Q(s)``, and ``C(s)`` at fraction ``s`` of the way from one to the other.
     """
     points = _planar(points, KEYS, "points", min_count=4)
-    whole = curves.BlendedParabolas(points)
+    frame = points.copy()  # the axes' box; the mouse moves ``points`` (in a live kernel)
 
     def draw(s: float, segment: int) -> None:
+        whole = curves.BlendedParabolas(points)
         R, Q = parabolas(points, segment)
         _, ax = figure(6.5, 3.8)
         _draw(ax, whole, color=COLORS["control"], lw=1.2, label="blended curve")
@@ -765,10 +848,11 @@ def blended_parabolas_explorer(points: ArrayLike | None = None) -> interactive:
         ax.plot(*q, "s", color=COLORS["third"], ms=7)
         ax.plot(*c, "o", color=COLORS["highlight"], ms=9, zorder=5, label=f"C({s:.2f})")
         _keys(ax, points)
-        _finish(ax, "blended parabolas")
+        _finish(ax, "blended parabolas", around=frame)
 
     return explore(
         draw,
+        drag_points=[points],
         s=float_slider(0.5, 0.0, 1.0, 0.02, "s"),
         segment=int_slider(1, 1, len(points) - 3, description="segment"),
     )
@@ -809,6 +893,7 @@ def bspline_explorer(control_points: ArrayLike | None = None) -> interactive:
 
     return explore(
         draw,
+        drag_points=[points],
         knot=float_slider(0.5, 0.05, 0.95, 0.01, "knot"),
         degree=int_slider(3, 1, 4, description="degree"),
     )
@@ -823,32 +908,42 @@ def nurbs_explorer(control_points: ArrayLike | None = None, degree: int = 3) -> 
     A weight above 1 pulls the curve toward its point, below 1 pushes it away.
     """
     points = _planar(control_points, KEYS, "control_points", min_count=degree + 1)
-    plain = curves.NURBS(points, np.ones(len(points)), degree=degree)
+    control = points.copy()  # the mouse moves these
+    sliders = {
+        "weight": float_slider(3.0, 0.1, 10.0, 0.1, "weight"),
+        "point": int_slider(2, 0, len(points) - 1, description="point"),
+    }
 
-    def draw(weight: float, point: int) -> None:
-        weights = np.ones(len(points))
-        weights[point] = weight
-        curve = curves.NURBS(points, weights, degree=degree)
-        _, ax = figure(6.5, 3.8)
-        plot_polygon(ax, points)
-        _draw(ax, plain, color=COLORS["control"], lw=1.2, ls="--", label="all weights 1")
-        _draw(ax, curve, label="NURBS")
-        size = 6 + 4 * np.sqrt(weight)
-        ax.plot(
-            *points[point],
-            "o",
-            color=COLORS["highlight"],
-            ms=size,
-            zorder=5,
-            label=f"w = {weight:.2f}",
-        )
-        _finish(ax, f"weight of control point {point}")
+    def pick(i: int) -> None:
+        sliders["point"].value = i  # the weight slider now weighs the point picked up
 
-    return explore(
-        draw,
-        weight=float_slider(3.0, 0.1, 10.0, 0.1, "weight"),
-        point=int_slider(2, 0, len(points) - 1, description="point"),
-    )
+    def setup(fig):
+        ax = fig.add_subplot()
+        polygon = plot_polygon(ax, points)[0]
+        plain = curves.NURBS(points, np.ones(len(points)), degree=degree)
+        reference = _draw(ax, plain, color=COLORS["control"], lw=1.2, ls="--")
+        reference.set_label("all weights 1")
+        line = _draw(ax, plain, label="NURBS")
+        (mark,) = ax.plot(*points[0], "o", color=COLORS["highlight"], zorder=5, label="w")
+        _finish(ax, "NURBS", around=points)
+        label = ax.get_legend().get_texts()[-1]
+
+        def update(weight: float, point: int) -> None:
+            weights = np.ones(len(points))
+            weights[point] = weight
+            line.set_data(*_samples(curves.NURBS(control, weights, degree=degree))[1].T)
+            reference.set_data(
+                *_samples(curves.NURBS(control, np.ones(len(points)), degree=degree))[1].T
+            )
+            polygon.set_data(*control.T)
+            mark.set_data(control[point : point + 1].T)
+            mark.set_markersize(6 + 4 * np.sqrt(weight))
+            label.set_text(f"w = {weight:.2f}")
+            ax.set_title(f"weight of control point {point}")
+
+        return update, [Draggable(control, ax, pick)]
+
+    return explorer(setup, (6.5, 3.8), **sliders)
 
 
 # --------------------------------------------------------------------------------------------

@@ -54,6 +54,7 @@ __all__ = [
     "g_force_figure",
     "hills",
     "noisy_path",
+    "path_editor",
     "profile_figure",
     "ride_animation",
     "ride_explorer",
@@ -1192,3 +1193,75 @@ def ride_explorer(ride: coaster.Ride):
         fig.tight_layout()
 
     return explore(draw, t=float_slider(12.0, 0.0, float(np.floor(ride.lap_time)), 0.5, "t"))
+
+
+# --------------------------------------------------------------------------------------------
+# A path the student shapes, then flies
+# --------------------------------------------------------------------------------------------
+
+
+def path_editor(keys: ArrayLike | None = None, samples: int = 120):
+    """Shape a path with the mouse, then fly it with each kind of frame.
+
+    Left, the path seen from above: in a live kernel (JupyterLab with ipympl) its control
+    points are dragged with the mouse; their heights stay as given. Right, the path in 3-D
+    (it turns when dragged) with a glider at time ``t``, oriented by ``frame`` (one of
+    :data:`ORIENTATIONS`), flown at constant speed. The path is the cubic B-spline of the
+    control points (C2, so no frame jumps from a kink).
+
+    Parameters
+    ----------
+    keys : (n, 3) control points, n >= 4 (default :data:`FLIGHT_KEYS`).
+    samples : frames computed along the path (10 to 400).
+
+    Returns
+    -------
+    The explorer panel (sliders ``t`` and ``frame``).
+    """
+    import ipywidgets as widgets
+
+    from ._explorer import Draggable, explorer
+
+    control = FLIGHT_KEYS.copy() if keys is None else as_points(keys, "keys", 4, dims=(3,))
+    count = _frame_count(samples, "samples", 10, 400)
+    plan = control[:, :2]  # a view of the x, y columns: dragging writes into ``control``
+    fly(curves.BSpline(control), "rmf", count)  # a path that cannot be flown fails now
+    size = float(np.max(np.ptp(control, axis=0)))
+
+    def setup(fig):
+        top = fig.add_subplot(1, 2, 1)
+        space = fig.add_subplot(1, 2, 2, projection="3d")
+        (polygon,) = top.plot(*plan.T, "o--", color=COLORS["control"], lw=1, ms=6)
+        (track,) = top.plot([], [], color=COLORS["curve"], lw=2)
+        lo, hi = plan.min(axis=0) - 0.3 * size, plan.max(axis=0) + 0.3 * size
+        top.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), xlabel="x", ylabel="y")
+        top.set_aspect("equal", adjustable="box")
+        top.set_title("drag the points (seen from above)", fontsize=9)
+        (path3,) = space.plot([], [], [], color=COLORS["curve"], lw=2)
+        glider = Poly3DCollection([], facecolors=_GLIDER_COLORS, edgecolor="k", lw=0.5)
+        space.add_collection3d(glider)
+        _box(space, np.vstack([control, [*lo, control[:, 2].min()], [*hi, control[:, 2].max()]]))
+        space.view_init(elev=28, azim=-60)
+        _label_axes(space)
+        fig.tight_layout()
+
+        def update(t: float, frame: str) -> None:
+            curve = curves.BSpline(control)
+            pose = fly(curve, frame, count)
+            points = pose.positions
+            i = round(t * (count - 1))
+            polygon.set_data(*plan.T)
+            track.set_data(points[:, 0], points[:, 1])
+            path3.set_data_3d(*points.T)
+            glider.set_verts(_glider(points[i], pose.matrices()[i], 0.08 * size))
+            space.set_title(f"{_TITLES[frame]}, t = {t:.2f}", fontsize=9)
+
+        return update, [Draggable(plan, top)]
+
+    return explorer(
+        setup,
+        (9.0, 4.0),
+        continuous=False,
+        t=float_slider(0.35, 0.0, 1.0, 0.01, "t"),
+        frame=widgets.Dropdown(options=list(ORIENTATIONS), value="frenet", description="frame"),
+    )

@@ -152,3 +152,191 @@ def screenshot(page: Page, folder: Path, name: str) -> Path:
     path = folder / f"{name}.png"
     page.screenshot(path=str(path), full_page=False)
     return path
+
+
+# --------------------------------------------------------------------------------------------
+# Explorers: live ipympl canvases (or inline PNGs under MOTIONLIB_VIZ=static), timed in the page
+# --------------------------------------------------------------------------------------------
+
+#: An explorer's panel: a live one (``motionlib.viz.LivePanel``) or an ``interact`` panel.
+EXPLORER = ".motionlib-explorer, .widget-interact"
+
+#: Run before any page script: stamp every canvas with the page time of its last drawImage /
+#: putImageData (ipympl paints a new picture so) and every <img> with the time it was added.
+PICTURE_CLOCK = """
+(() => {
+  for (const name of ['drawImage', 'putImageData']) {
+    const original = CanvasRenderingContext2D.prototype[name];
+    CanvasRenderingContext2D.prototype[name] = function (...args) {
+      if (this.canvas) {
+        this.canvas.__mlDrawn = performance.now();
+        this.canvas.__mlCount = (this.canvas.__mlCount || 0) + 1;
+      }
+      return original.apply(this, args);
+    };
+  }
+  new MutationObserver((records) => {
+    const now = performance.now();
+    for (const record of records) {
+      for (const node of record.addedNodes) {
+        if (node.nodeType !== 1) continue;
+        const images = node.tagName === 'IMG' ? [node] : node.querySelectorAll('img');
+        for (const image of images) image.__mlAdded = now;
+      }
+    }
+  }).observe(document, {childList: true, subtree: true});
+})();
+"""
+
+_PICTURE_TIME = """(panel) => {
+  let t = -1;
+  for (const c of panel.querySelectorAll('canvas')) if (c.__mlDrawn > t) t = c.__mlDrawn;
+  for (const i of panel.querySelectorAll('.widget-output img')) if (i.__mlAdded > t) t = i.__mlAdded;
+  return t;
+}"""
+
+_PICTURE = """(panel) => {
+  let best = null;
+  for (const c of panel.querySelectorAll('canvas')) {
+    if (c.__mlCount && (!best || c.__mlCount > best.__mlCount)) best = c;
+  }
+  if (best) return best.toDataURL();
+  const image = panel.querySelector('.widget-output img');
+  return image ? image.src : '';
+}"""
+
+
+def install_picture_clock(page: Page) -> None:
+    """Stamp canvases and images with page times (call before the first ``goto``)."""
+    page.add_init_script(PICTURE_CLOCK)
+
+
+def explorers(page: Page):
+    """The explorer panels of the notebook, in order."""
+    panels = page.locator(EXPLORER)
+    return [panels.nth(i) for i in range(panels.count())]
+
+
+def picture(panel) -> str:
+    """What the panel shows now: its canvas as a data URL, or its image's source."""
+    return panel.evaluate(_PICTURE)
+
+
+def picture_time(panel) -> float:
+    return panel.evaluate(_PICTURE_TIME)
+
+
+def wait_live_canvas(panel, timeout: float = 30) -> None:
+    """Wait until the panel shows a picture: a painted canvas of non-zero size, or an image."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if picture_time(panel) > 0:
+            box = (
+                panel.locator("canvas").first.bounding_box()
+                if panel.locator("canvas").count()
+                else None
+            )
+            if box is None or (box["width"] > 0 and box["height"] > 0):
+                return
+        time.sleep(0.1)
+    raise AssertionError("the explorer never showed a picture")
+
+
+def press_and_time(page: Page, panel, slider: int, timeout: float = 20) -> tuple[float, str]:
+    """Press an arrow key on slider ``slider`` of ``panel``; the page time from just before the
+    press to the next new picture in the panel (ms), and the readout after the press.
+
+    ArrowRight, or ArrowLeft when the slider is at its maximum. Raises when no picture comes.
+    """
+    handle = panel.locator(SLIDER_HANDLE).nth(slider)
+    handle.scroll_into_view_if_needed()
+    handle.focus()
+    at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
+    start = page.evaluate("performance.now()")
+    handle.press("ArrowLeft" if at_max else "ArrowRight")
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        drawn = picture_time(panel)
+        if drawn > start:
+            return drawn - start, panel.locator(".widget-readout").nth(slider).inner_text()
+        page.wait_for_timeout(5)
+    errors = panel.locator(".motionlib-error").all_inner_texts()
+    raise AssertionError(f"no new picture within {timeout} s of the key press {errors}")
+
+
+def settle(page: Page, panel, quiet: float = 0.4, timeout: float = 20) -> None:
+    """Wait until the kernel is idle and the panel has not painted for ``quiet`` seconds."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        wait_idle(page, timeout=timeout, settle=0.1)
+        last = picture_time(panel)
+        now = page.evaluate("performance.now()")
+        if now - last >= quiet * 1000:
+            return
+        page.wait_for_timeout(100)
+
+
+def handles(panel) -> list[list[float]]:
+    """The draggable points of a live panel as fractions of its figure (top left origin)."""
+    import json
+
+    found = panel.locator(".motionlib-handles")
+    if not found.count():
+        return []
+    text = found.first.inner_text() or found.first.text_content() or "[]"
+    return json.loads(text)
+
+
+def main_canvas(panel):
+    """The canvas ipympl paints the figure on (the one with the most paintings)."""
+    index = panel.evaluate(
+        """(panel) => { const cs = [...panel.querySelectorAll('canvas')];
+        let best = 0; cs.forEach((c, i) => { if ((c.__mlCount || 0) > (cs[best].__mlCount || 0)) best = i; });
+        return best; }"""
+    )
+    return panel.locator("canvas").nth(index)
+
+
+def drag_on_canvas(page: Page, panel, start: tuple[float, float], by: tuple[float, float]) -> None:
+    """Press at figure fraction ``start`` of the panel's canvas, move by ``by`` pixels, release."""
+    canvas = main_canvas(panel)
+    canvas.scroll_into_view_if_needed()
+    box = canvas.bounding_box()
+    assert box and box["width"] > 0, "the canvas has no size"
+    x, y = box["x"] + start[0] * box["width"], box["y"] + start[1] * box["height"]
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.mouse.move(x + by[0] / 2, y + by[1] / 2, steps=4)
+    page.mouse.move(x + by[0], y + by[1], steps=4)
+    page.mouse.up()
+
+
+def sweep_sliders(page: Page, quiet: float = 0.3) -> list[dict]:
+    """Press an arrow key once on every slider of every explorer of the open notebook.
+
+    Returns one record per slider: explorer and slider index, the slider's description, the
+    latency from the key press to the new picture (ms), whether the picture changed, and the
+    readouts before and after.
+    """
+    records = []
+    for p, panel in enumerate(explorers(page)):
+        panel.scroll_into_view_if_needed()
+        wait_live_canvas(panel)
+        count = panel.locator(SLIDER_HANDLE).count()
+        for s in range(count):
+            settle(page, panel, quiet)
+            before, reading = picture(panel), panel.locator(".widget-readout").nth(s).inner_text()
+            latency, after_reading = press_and_time(page, panel, s)
+            settle(page, panel, quiet)
+            label = panel.locator(".widget-slider .widget-label").nth(s).inner_text()
+            records.append(
+                {
+                    "explorer": p,
+                    "slider": s,
+                    "label": label,
+                    "ms": latency,
+                    "changed": picture(panel) != before,
+                    "readouts": (reading, after_reading),
+                }
+            )
+    return records

@@ -1,4 +1,9 @@
-"""Each lesson in a real JupyterLab: runs clean, its sliders redraw, its animation steps."""
+"""Each lesson in a real JupyterLab: runs clean, every slider of every explorer redraws its
+picture, Lesson 1's points follow the mouse, 3-D views turn when dragged, animations step.
+
+Explorers are live (ipympl canvases, :mod:`motionlib.viz._explorer`): a picture is the
+explorer's canvas as painted in the page. One JupyterLab session serves all five lessons.
+"""
 
 from __future__ import annotations
 
@@ -10,30 +15,72 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 LESSONS = sorted(p.name for p in (ROOT / "lessons").glob("*.ipynb"))
 
+#: The lessons whose first explorer shows a 3-D view.
+TURNING = ("03_quaternions.ipynb", "04_path_following.ipynb")
+
+
+@pytest.fixture
+def live_page(page):
+    lab_ui.install_picture_clock(page)
+    return page
+
+
+def check_drag_moves_points(page, name):
+    """Every Lesson 1 explorer with draggable points: point 1 follows a drag, the picture too."""
+    dragged = 0
+    for i, panel in enumerate(lab_ui.explorers(page)):
+        points = lab_ui.handles(panel)
+        if not points:
+            continue
+        lab_ui.settle(page, panel)
+        before = lab_ui.picture(panel)
+        box = lab_ui.main_canvas(panel).bounding_box()
+        by = (24.0, -18.0)
+        lab_ui.drag_on_canvas(page, panel, tuple(points[1]), by)
+        lab_ui.settle(page, panel)
+        moved = lab_ui.handles(panel)[1]
+        expected = (points[1][0] + by[0] / box["width"], points[1][1] + by[1] / box["height"])
+        assert abs(moved[0] - expected[0]) < 0.02 and abs(moved[1] - expected[1]) < 0.02, (
+            f"{name} explorer {i}: point 1 went to {moved}, the mouse to {expected}"
+        )
+        assert lab_ui.picture(panel) != before, f"{name} explorer {i}: the curve did not follow"
+        dragged += 1
+    assert dragged >= 7, f"{name}: only {dragged} explorers have draggable points"
+
+
+def check_3d_view_turns(page, name):
+    panel = lab_ui.explorers(page)[0]
+    lab_ui.settle(page, panel)
+    readouts = panel.locator(".widget-readout").all_inner_texts()
+    before = lab_ui.picture(panel)
+    lab_ui.drag_on_canvas(page, panel, (0.5, 0.55), (80.0, 10.0))
+    lab_ui.settle(page, panel)
+    assert lab_ui.picture(panel) != before, f"{name}: the 3-D view did not turn"
+    assert panel.locator(".widget-readout").all_inner_texts() == readouts, "no slider moved"
+
 
 @pytest.mark.parametrize("name", LESSONS)
-def test_lesson_runs_and_its_slider_and_animation_respond(page, lab, name):
+def test_lesson_runs_and_every_explorer_responds(live_page, lab, name):
+    page = live_page
     shots = page.shots
     try:
         lab_ui.open_notebook(page, lab.url(f"lessons/{name}"))
         lab_ui.run_all(page, timeout=180)
         errors = lab_ui.error_outputs(page)
         assert not errors, f"{name}: error output after Run All:\n" + "\n---\n".join(errors)
-        assert page.locator(lab_ui.SLIDER_HANDLE).count() > 0, f"{name}: no slider"
+        assert page.locator(".motionlib-explorer canvas").count() > 0, f"{name}: no live canvas"
 
-        before = lab_ui.slider_image(page)
-        assert before, f"{name}: no picture under the first explorer's sliders"
-        reading = lab_ui.readout(page)
-        lab_ui.move_slider_by_keyboard(page)
-        after_keys = lab_ui.wait_image_change(page, before)
-        assert lab_ui.readout(page) != reading, f"{name}: the arrow keys did not move the slider"
-
-        reading = lab_ui.readout(page)
-        lab_ui.move_slider_by_mouse(page)
-        lab_ui.wait_image_change(page, after_keys)
-        assert lab_ui.readout(page) != reading, f"{name}: dragging did not move the slider"
-        page.locator(lab_ui.SLIDER_HANDLE).first.scroll_into_view_if_needed()
-        lab_ui.screenshot(page, shots, f"{Path(name).stem}-after-slider")
+        records = lab_ui.sweep_sliders(page)
+        assert records, f"{name}: no slider"
+        for r in records:
+            where = f"{name} explorer {r['explorer']} slider {r['label']!r}"
+            assert r["readouts"][0] != r["readouts"][1], f"{where}: the key did not move it"
+            assert r["changed"], f"{where}: the picture did not change"
+        if name.startswith("01_"):
+            check_drag_moves_points(page, name)
+        if name in TURNING:
+            check_3d_view_turns(page, name)
+        lab_ui.screenshot(page, shots, f"{Path(name).stem}-after-sliders")
 
         assert page.locator(lab_ui.ANIMATION_FRAME).count() > 0, f"{name}: no animation"
         frame = lab_ui.animation_frame(page)

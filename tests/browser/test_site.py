@@ -166,6 +166,26 @@ def step_first_animation(page, where: str) -> bool:
     return True
 
 
+def check_precomputed_explorers(page, where: str) -> int:
+    """Every precomputed explorer of the page: a key press on its first page slider shows
+    another picture (the pictures are in the page: no request is made, which ``watched``
+    records). Returns how many there are."""
+    players = page.locator(".ml-precomputed")
+    for i in range(players.count()):
+        player = players.nth(i)
+        slider = player.locator("input.ml-step").first
+        image = player.locator("img.ml-frame")
+        slider.scroll_into_view_if_needed()
+        before, reading = image.get_attribute("src"), player.locator("output").first.inner_text()
+        slider.focus()
+        at_max = slider.input_value() == slider.get_attribute("max")
+        slider.press("ArrowLeft" if at_max else "ArrowRight")
+        assert image.get_attribute("src") != before, f"{where}: explorer {i} kept its picture"
+        assert player.locator("output").first.inner_text() != reading, f"{where}: no new value"
+        assert "precomputed" in player.inner_text().lower()
+    return players.count()
+
+
 def test_the_site_has_the_lessons_in_order_with_working_pages(watched, server, built_site):
     page = watched.page
     lessons, solutions = present("lessons"), present("solutions")
@@ -184,7 +204,7 @@ def test_the_site_has_the_lessons_in_order_with_working_pages(watched, server, b
         missing = page.locator("#lessons .ml-missing").count()
         assert missing == len(LESSON_ORDER) - len(lessons), "the index hides a missing lesson"
 
-        total_maths, animations, notes = 0, 0, 0
+        total_maths, animations, notes, players = 0, 0, 0, 0
         for href in expected:
             section, name = href.split("/")[0], Path(href).stem
             visited.append(href)
@@ -207,6 +227,7 @@ def test_the_site_has_the_lessons_in_order_with_working_pages(watched, server, b
                 assert download.ok, f"{href}: the notebook the note names is not in the site"
                 notes += 1
 
+            players += check_precomputed_explorers(page, href)
             animations += step_first_animation(page, href)
             shots.append(watched.shot(f"{section}-{name}"))
 
@@ -225,6 +246,7 @@ def test_the_site_has_the_lessons_in_order_with_working_pages(watched, server, b
 
         assert total_maths > 0, "no page of the site has typeset maths"
         assert animations > 0, "no page of the site has an animation"
+        assert players >= 5, f"only {players} precomputed explorers on the site"
         assert not watched.blocked, f"the site fetched from outside: {sorted(set(watched.blocked))}"
         assert not watched.missing, f"files missing from the site: {sorted(set(watched.missing))}"
         assert not watched.errors, f"errors in the pages: {watched.errors}"

@@ -1,0 +1,108 @@
+"""Explorer latency in a real browser: from a key press on a slider to the updated picture.
+
+A JupyterLab over a temporary copy of the lessons (``tests/browser/labserver.py``) and headless
+Chromium (Playwright, ``/usr/bin/chromium``): each lesson is opened and run, then every slider of
+every explorer gets one arrow-key press, and the page's own clock (``performance.now()``) times
+the press to the next painting of that explorer's picture (an ipympl canvas's ``drawImage``, or
+a new inline ``<img>``). The median and the 90th percentile over all sliders of all lessons are
+reported against 120 ms and 250 ms, and the median of each lesson beside them.
+
+``MOTIONLIB_VIZ=static python3 course.py bench browser`` measures the inline-PNG explorers (the
+way every explorer drew before the live canvases) for comparison. ``--quick`` measures Lesson 1
+only. Without Chromium the benchmark reports that and measures nothing.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+
+from benchmarks.common import Result
+
+ROOT = Path(__file__).resolve().parent.parent
+BROWSER_TESTS = ROOT / "tests" / "browser"
+
+MEDIAN_TARGET = 0.120
+P90_TARGET = 0.250
+
+
+def percentile(values: list[float], q: float) -> float:
+    """The ``q`` quantile (0..1) of ``values``, linear between order statistics."""
+    ordered = sorted(values)
+    position = q * (len(ordered) - 1)
+    low = int(position)
+    high = min(low + 1, len(ordered) - 1)
+    return ordered[low] + (position - low) * (ordered[high] - ordered[low])
+
+
+def measure(lessons: list[str], mode: str) -> dict[str, list[dict]]:
+    """Every slider's record (see ``labdriver.sweep_sliders``) for each lesson."""
+    if str(BROWSER_TESTS) not in sys.path:
+        sys.path.insert(0, str(BROWSER_TESTS))
+    import labdriver
+    import labserver
+    from playwright.sync_api import sync_playwright
+
+    results: dict[str, list[dict]] = {}
+    with tempfile.TemporaryDirectory(prefix="motionlib-bench-") as base:
+        server = labserver.start(Path(base), {"MOTIONLIB_VIZ": mode} if mode else None)
+        try:
+            with sync_playwright() as playwright:
+                browser = playwright.chromium.launch(
+                    executable_path=labserver.CHROMIUM, args=labserver.CHROMIUM_ARGS
+                )
+                try:
+                    for name in lessons:
+                        context = browser.new_context(viewport={"width": 1400, "height": 1000})
+                        page = context.new_page()
+                        page.set_default_timeout(30_000)
+                        labdriver.install_picture_clock(page)
+                        labdriver.open_notebook(page, server.url(f"lessons/{name}"))
+                        labdriver.run_all(page, timeout=240)
+                        results[name] = labdriver.sweep_sliders(page)
+                        context.close()
+                finally:
+                    browser.close()
+        finally:
+            labserver.stop(server)
+    return results
+
+
+def run(quick: bool = False) -> list[Result]:
+    chromium = Path(os.environ.get("MOTIONLIB_CHROMIUM", "/usr/bin/chromium"))
+    if not chromium.exists():
+        print(f"  (no Chromium at {chromium}: apt-get install chromium; nothing measured)")
+        return []
+    mode = os.environ.get("MOTIONLIB_VIZ", "")
+    lessons = sorted(p.name for p in (ROOT / "lessons").glob("*.ipynb"))
+    if quick:
+        lessons = lessons[:1]
+    records = measure(lessons, mode)
+    label = "inline PNG (MOTIONLIB_VIZ=static)" if mode == "static" else "live canvas"
+    every = [r["ms"] / 1e3 for rs in records.values() for r in rs]
+    unchanged = sum(not r["changed"] for rs in records.values() for r in rs)
+    detail = f"{len(every)} sliders, {label}"
+    if unchanged:
+        detail += f", {unchanged} pictures unchanged"
+    results = [
+        Result("key press to picture, every slider: median", statistics.median(every),
+               MEDIAN_TARGET, "seconds", detail),
+        Result("key press to picture, every slider: p90", percentile(every, 0.9),
+               P90_TARGET, "seconds", detail),
+    ]  # fmt: skip
+    for name, rs in records.items():
+        times = [r["ms"] / 1e3 for r in rs]
+        slowest = max(rs, key=lambda r: r["ms"])
+        results.append(
+            Result(
+                f"  {Path(name).stem}: median",
+                statistics.median(times),
+                MEDIAN_TARGET,
+                "seconds",
+                f"{len(rs)} sliders; slowest {slowest['label']!r} {slowest['ms']:.0f} ms",
+            )
+        )
+    return results

@@ -1,0 +1,314 @@
+"""The explorer abstraction of motionlib.viz: live ipympl canvases, in-place updates, dragging.
+
+In the live mode (a kernel started by a Jupyter server, forced here with ``MOTIONLIB_VIZ=live``)
+an explorer owns one figure on an ipympl canvas: a slider change updates its artists and redraws
+that same figure, a drag of a control point moves the point and the curve, and a 3-D view keeps
+the angle it was turned to. Every explorer of the five lessons is checked live: each control
+changes the picture and no callback raises.
+"""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import ipywidgets as widgets
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from _viztools import other_value
+from matplotlib.backend_bases import MouseEvent
+
+from motionlib import curves, viz
+from motionlib.viz import _explorer
+from motionlib.viz import arclength as l2
+from motionlib.viz import easing as l5
+from motionlib.viz import interpolation as l1
+from motionlib.viz import paths as l4
+from motionlib.viz import rotation as l3
+
+pytest.importorskip("ipympl")
+
+
+@pytest.fixture
+def live(monkeypatch):
+    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+    plt.close("all")
+    yield
+    plt.close("all")
+
+
+def pixels(fig):
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba()).copy()
+
+
+# --------------------------------------------------------------------------------------------
+# Which mode
+# --------------------------------------------------------------------------------------------
+
+
+def test_mode_is_static_without_a_jupyter_server_and_live_under_one(monkeypatch):
+    monkeypatch.delenv("MOTIONLIB_VIZ", raising=False)
+    monkeypatch.delenv("JPY_SESSION_NAME", raising=False)
+    assert not viz.live_mode()  # nbconvert, nbval, the site, the tests
+    monkeypatch.setenv("JPY_SESSION_NAME", "/course/lessons/01_interpolation.ipynb")
+    assert viz.live_mode()  # a kernel JupyterLab started
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    assert not viz.live_mode()
+
+
+def test_mode_variable_must_name_a_mode(monkeypatch):
+    monkeypatch.setenv("MOTIONLIB_VIZ", "fast")
+    with pytest.raises(ValueError, match="MOTIONLIB_VIZ must be one of live, static"):
+        viz.live_mode()
+
+
+def test_static_mode_keeps_the_interactive_panel(monkeypatch):
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    panel = l1.catmull_rom_explorer()
+    assert isinstance(panel, widgets.interactive)
+    assert all(not w.continuous_update for w in panel.kwargs_widgets)
+
+
+# --------------------------------------------------------------------------------------------
+# Live: one figure, updated in place
+# --------------------------------------------------------------------------------------------
+
+
+def test_live_explorer_updates_its_own_figure_in_place(live):
+    from ipympl.backend_nbagg import Canvas
+
+    panel = l1.catmull_rom_explorer()
+    assert isinstance(panel, viz.LivePanel)
+    assert isinstance(panel.figure.canvas, Canvas)
+    assert panel.figure.canvas in panel.widget.children
+    line = panel.figure.axes[0].lines[1]
+    before = line.get_xydata().copy()
+    figures = plt.get_fignums()
+    panel.controls["alpha"].value = 0.5
+    assert plt.get_fignums() == figures, "no new pyplot figure"
+    assert panel.figure.axes[0].lines[1] is line, "the same artist, new data"
+    expected = curves.CatmullRom(l1.UNEVEN, alpha=0.5)(np.linspace(0, len(l1.UNEVEN) - 1, 400))
+    assert np.allclose(line.get_xydata(), expected)
+    assert not np.allclose(line.get_xydata(), before)
+    assert all(w.continuous_update for w in panel.kwargs_widgets), "cheap: redraw while dragged"
+
+
+def test_live_hermite_explorer_draws_the_hermite_segment_and_its_tangent_arrows(live):
+    panel = l1.hermite_explorer()
+    panel.controls["angle0"].value = 90.0
+    panel.controls["length0"].value = 3.0
+    ax = panel.figure.axes[0]
+    t0, t1 = (
+        np.array([0.0, 3.0]),
+        6.0 * np.array([np.cos(np.radians(-60)), np.sin(np.radians(-60))]),
+    )
+    u = np.linspace(0, 1, 400)
+    expected = curves.Hermite([[0.0, 0.0], [4.0, 0.0]], [t0, t1])(u)
+    assert np.allclose(ax.lines[0].get_xydata(), expected)
+    arrow = ax.texts[0]  # the annotation of P'0 / 3, leaving P0
+    assert np.allclose(arrow.xy, t0 / 3) and np.allclose(arrow.get_position(), (0.0, 0.0))
+
+
+def test_generic_explore_draws_into_one_live_figure_and_keeps_a_turned_3d_view(live):
+    def draw(elevation_of_point):
+        _, ax = viz.figure(4, 3, projection="3d")
+        ax.plot([0, 1], [0, 1], [0, elevation_of_point])
+
+    panel = viz.explore(draw, elevation_of_point=viz.float_slider(0.5, 0.0, 1.0, 0.1, "z"))
+    fig = panel.figure
+    ax = fig.axes[0]
+    ax.view_init(elev=10.0, azim=40.0)  # what a mouse drag on the canvas does
+    figures = plt.get_fignums()
+    panel.controls["elevation_of_point"].value = 0.9
+    assert panel.figure is fig and plt.get_fignums() == figures
+    assert len(fig.axes) == 1 and fig.axes[0] is not ax
+    assert (fig.axes[0].elev, fig.axes[0].azim) == (10.0, 40.0)
+    assert np.allclose(fig.get_size_inches(), (4, 3))
+
+
+def test_live_panel_reports_a_callback_error_instead_of_dying(live):
+    def draw(x):
+        if x > 0.5:
+            raise RuntimeError("too far")
+        viz.figure(3, 2)
+
+    panel = viz.explore(draw, x=viz.float_slider(0.2, 0.0, 1.0, 0.1, "x"))
+    panel.controls["x"].value = 0.9
+    assert panel.error == "RuntimeError: too far"
+    assert "too far" in panel._message.value
+    panel.controls["x"].value = 0.1
+    assert panel.error is None
+
+
+# --------------------------------------------------------------------------------------------
+# Live: every explorer of every lesson
+# --------------------------------------------------------------------------------------------
+
+EXPLORERS = {
+    "l1.curve_explorer": lambda: l1.curve_explorer("bezier"),
+    "l1.curve_explorer-polyline": lambda: l1.curve_explorer("polyline"),
+    "l1.hermite_explorer": l1.hermite_explorer,
+    "l1.de_casteljau_explorer": l1.de_casteljau_explorer,
+    "l1.catmull_rom_explorer": l1.catmull_rom_explorer,
+    "l1.kochanek_bartels_explorer": l1.kochanek_bartels_explorer,
+    "l1.blended_parabolas_explorer": l1.blended_parabolas_explorer,
+    "l1.bspline_explorer": l1.bspline_explorer,
+    "l1.nurbs_explorer": l1.nurbs_explorer,
+    "l2.table_explorer": l2.table_explorer,
+    "l2.tolerance_explorer": l2.tolerance_explorer,
+    "l2.inverse_explorer": l2.inverse_explorer,
+    "l3.euler_explorer": l3.euler_explorer,
+    "l3.quaternion_explorer": l3.quaternion_explorer,
+    "l3.flight_explorer": l3.flight_explorer,
+    "l4.frame_explorer": l4.frame_explorer,
+    "l4.banking_explorer": l4.banking_explorer,
+    "l4.flight_explorer": l4.flight_explorer,
+    "l4.smoothing_explorer": l4.smoothing_explorer,
+    "l4.path_editor": l4.path_editor,
+    "l5.cubic_explorer": l5.cubic_explorer,
+    "l5.sinusoidal_pieces_explorer": l5.sinusoidal_pieces_explorer,
+    "l5.constant_acceleration_explorer": l5.constant_acceleration_explorer,
+    "l5.ease_explorer": l5.ease_explorer,
+    "l5.velocity_explorer": l5.velocity_explorer,
+    "l5.position_time_explorer": l5.position_time_explorer,
+}
+
+
+@pytest.mark.parametrize("name", sorted(EXPLORERS))
+def test_every_control_of_every_live_explorer_changes_its_one_figure(live, name):
+    panel = EXPLORERS[name]()
+    assert isinstance(panel, viz.LivePanel)
+    fig = panel.figure
+    before = pixels(fig)
+    for control in panel.kwargs_widgets:
+        start = control.value
+        control.value = other_value(control)
+        assert panel.error is None, f"{control.description}: {panel.error}"
+        assert panel.figure is fig
+        after = pixels(fig)
+        assert after.shape != before.shape or np.any(after != before), control.description
+        control.value = start
+        before = pixels(fig)
+
+
+# --------------------------------------------------------------------------------------------
+# Live: dragging points
+# --------------------------------------------------------------------------------------------
+
+
+def drag(fig, ax, start, end, steps: int = 4):
+    """Press the left button at data point ``start``, move to ``end`` in steps, release."""
+    canvas = fig.canvas
+    pixels(fig)  # lay out the axes, as the browser's first draw does
+    a, b = ax.transData.transform([start, end])
+    MouseEvent("button_press_event", canvas, *a, button=1)._process()
+    for f in np.linspace(0, 1, steps + 1)[1:]:
+        MouseEvent("motion_notify_event", canvas, *(a + f * (b - a)), button=1)._process()
+    MouseEvent("button_release_event", canvas, *b, button=1)._process()
+
+
+@pytest.mark.parametrize("kind", l1.KINDS)
+def test_dragging_a_key_of_the_curve_explorer_moves_the_point_and_the_curve(live, kind):
+    panel = l1.curve_explorer(kind)
+    ax = panel.figure.axes[0]
+    keys = next(line for line in ax.lines if line.get_marker() == "o" and line.get_ms() == 7)
+    start = l1.KEYS[1]
+    end = start + np.array([0.6, -0.5])
+    drag(panel.figure, ax, start, end)
+    assert panel.error is None
+    assert panel.controls["point"].value == 1, "the picked point becomes the sliders' point"
+    moved = l1.KEYS.copy()
+    moved[1] = end
+    assert np.allclose(keys.get_xydata(), moved, atol=1e-9)
+    curve = l1._make(kind, moved, {})
+    u = np.linspace(*curve.domain, 400)
+    line = ax.lines[1 if kind in l1._INTERPOLATING else 2]
+    assert np.allclose(line.get_xydata(), curve(u))
+    if kind in l1._INTERPOLATING:  # the curve drawn passes through the dragged key
+        assert np.allclose(curve(1.0), end)
+
+
+def test_dragging_keeps_the_slider_offset_of_the_point_moved_before(live):
+    panel = l1.curve_explorer("catmull-rom")
+    panel.controls["point"].value = 3
+    panel.controls["dx"].value = 1.0
+    ax = panel.figure.axes[0]
+    drag(panel.figure, ax, l1.KEYS[0], l1.KEYS[0] + (0.0, 1.0))
+    keys = ax.lines[2].get_xydata()
+    assert np.allclose(keys[3], l1.KEYS[3] + (1.0, 0.0))
+    assert np.allclose(keys[0], l1.KEYS[0] + (0.0, 1.0))
+    assert panel.controls["dx"].value == 0.0 and panel.controls["point"].value == 0
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "l1.hermite_explorer",
+        "l1.de_casteljau_explorer",
+        "l1.catmull_rom_explorer",
+        "l1.kochanek_bartels_explorer",
+        "l1.blended_parabolas_explorer",
+        "l1.bspline_explorer",
+        "l1.nurbs_explorer",
+        "l4.path_editor",
+    ],
+)
+def test_every_point_explorer_follows_a_drag(live, name):
+    panel = EXPLORERS[name]()
+    (draggable,) = panel.draggables
+    ax = panel._axes(draggable)
+    start = draggable.points[2 if len(draggable.points) > 2 else 1].copy()
+    end = start + np.array([0.4, 0.3])
+    before = pixels(panel.figure)
+    drag(panel.figure, ax, start, end)
+    assert panel.error is None
+    assert np.allclose(draggable.points[2 if len(draggable.points) > 2 else 1], end)
+    assert np.any(pixels(panel.figure) != before)
+
+
+def test_a_press_far_from_every_point_moves_nothing(live):
+    panel = l1.catmull_rom_explorer()
+    (draggable,) = panel.draggables
+    keys = draggable.points.copy()
+    ax = panel.figure.axes[0]
+    lo = np.array([ax.get_xlim()[0], ax.get_ylim()[0]])
+    drag(panel.figure, ax, lo + 0.05, lo + 0.5)
+    assert np.array_equal(draggable.points, keys)
+
+
+def test_the_path_editor_flies_the_path_it_was_given(live):
+    panel = l4.path_editor()
+    (draggable,) = panel.draggables
+    drag(panel.figure, panel.figure.axes[0], draggable.points[5], draggable.points[5] + (1.0, -1.0))
+    keys = l4.FLIGHT_KEYS.copy()
+    keys[5, :2] += (1.0, -1.0)
+    flown = l4.fly(curves.BSpline(keys), "frenet", 120).positions
+    path = np.array(panel.figure.axes[1].lines[0].get_data_3d()).T
+    assert np.allclose(path, flown)
+    assert np.allclose(keys[:, 2], l4.FLIGHT_KEYS[:, 2]), "heights stay"
+
+
+def test_path_editor_rejects_bad_input():
+    with pytest.raises(ValueError, match="samples"):
+        l4.path_editor(samples=3)
+    with pytest.raises(ValueError):
+        l4.path_editor(keys=[[0.0, 0.0], [1.0, 1.0], [2.0, 0.0], [3.0, 1.0]])
+
+
+def test_live_figure_canvas_is_bare(live):
+    fig = _explorer._live_figure(3, 2)
+    assert not fig.canvas.toolbar_visible and not fig.canvas.header_visible
+
+
+def test_handle_positions_are_the_points_as_figure_fractions_from_the_top_left(live):
+    panel = l1.catmull_rom_explorer()
+    fig = panel.figure
+    ax = fig.axes[0]
+    pixels(fig)
+    width, height = fig.canvas.get_width_height()
+    for (fx, fy), point in zip(panel.handle_positions(), l1.UNEVEN, strict=True):
+        x, y = ax.transData.transform(point)
+        assert fx * width == pytest.approx(x, abs=0.05) and (1 - fy) * height == pytest.approx(
+            y, abs=0.05
+        )
