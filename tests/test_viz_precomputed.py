@@ -91,3 +91,14 @@ def test_site_explorer_with_a_dropdown_has_a_step_per_option(site):
     data = payload(panel.html)
     assert data["labels"][1] == ["linear", "cubic"]
     assert "</script" not in panel.html.split('type="application/json">')[1].split("</script>")[0]
+
+
+def test_a_start_between_grid_values_is_one_of_the_steps(site):
+    def draw(a):
+        _, ax = viz.figure(3, 2)
+        ax.plot([0, 1], [0, a])
+
+    panel = viz.explore(draw, a=widgets.FloatSlider(value=1 / 3, min=0.0, max=1.0, step=0.5))
+    data = payload(panel.html)
+    assert data["labels"] == [["0.00", "0.33", "0.50", "1.00"]] and data["start"] == [1]
+    assert len(data["pictures"]) == 4

@@ -58,10 +58,10 @@ def steps(control: Any) -> list[Any]:
     low, high, step = float(control.min), float(control.max), float(control.step)
     count = round((high - low) / step) + 1
     grid = np.unique(np.round(np.linspace(0, count - 1, min(count, MAX_STEPS))).astype(int))
-    values = sorted({*(low + grid * step), float(control.value)})
+    values = [*(low + grid * step), float(control.value)]
     if isinstance(control.value, (int, np.integer)) and not isinstance(control.value, bool):
         return sorted({round(v) for v in values})
-    return [round(v, 10) for v in values]
+    return sorted({round(float(v), 10) for v in values})  # -1 + 20 * 0.05 is 0.0, once
 
 
 def _options(control: Any) -> list[tuple[str, Any]]:
@@ -69,6 +69,13 @@ def _options(control: Any) -> list[tuple[str, Any]]:
     if options and isinstance(options[0], tuple):
         return [(str(label), value) for label, value in options]
     return [(str(value), value) for value in options]
+
+
+def _nearest(values: list[Any], value: Any) -> int:
+    """The index of ``value`` among a control's steps (the nearest, for a slider)."""
+    if value in values:
+        return values.index(value)
+    return int(np.argmin([abs(v - value) for v in values]))
 
 
 def _label(control: Any, value: Any) -> str:
@@ -92,7 +99,9 @@ def player_html(render: Callable[[dict[str, Any]], Any], controls: dict[str, Any
     saved as a PNG data URI and may be reused by the next call.
     """
     names = list(controls)
-    start = {name: controls[name].value for name in names}
+    values = {name: steps(controls[name]) for name in names}
+    starts = [_nearest(values[name], controls[name].value) for name in names]
+    start = {name: values[name][i] for name, i in zip(names, starts, strict=True)}
     pictures: list[str] = []
     seen: dict[tuple, int] = {}
 
@@ -103,12 +112,8 @@ def player_html(render: Callable[[dict[str, Any]], Any], controls: dict[str, Any
             pictures.append(_png(render(values)))
         return seen[key]
 
-    index, labels, starts = [], [], []
-    for name in names:
-        values = steps(controls[name])
-        index.append([picture({**start, name: v}) for v in values])
-        labels.append([_label(controls[name], v) for v in values])
-        starts.append(values.index(start[name]))
+    index = [[picture({**start, name: v}) for v in values[name]] for name in names]
+    labels = [[_label(controls[name], v) for v in values[name]] for name in names]
     rows = []
     for i, name in enumerate(names):
         description = html.escape(controls[name].description or name)

@@ -699,9 +699,7 @@ def catmull_rom_explorer(points: ArrayLike | None = None) -> interactive:
         reference.set_label("uniform, tension 0")
         line = _draw(ax, uniform, label="alpha 0.00, tension 0.00")
         dots = _keys(ax, points)
-        _finish(ax, "Catmull-Rom")
-        ax.set_xlim(*ax.get_xlim())  # fixed, so that dragging a key does not rescale the axes
-        ax.set_ylim(*ax.get_ylim())
+        _finish(ax, "Catmull-Rom", around=points)  # fixed limits: a dragged key moves alone
         label = ax.get_legend().get_texts()[1]
 
         def update(tension: float, alpha: float) -> None:
@@ -908,6 +906,7 @@ def nurbs_explorer(control_points: ArrayLike | None = None, degree: int = 3) -> 
     A weight above 1 pulls the curve toward its point, below 1 pushes it away.
     """
     points = _planar(control_points, KEYS, "control_points", min_count=degree + 1)
+    plain = curves.NURBS(points, np.ones(len(points)), degree=degree)  # fails now, not later
     control = points.copy()  # the mouse moves these
     sliders = {
         "weight": float_slider(3.0, 0.1, 10.0, 0.1, "weight"),
@@ -920,7 +919,6 @@ def nurbs_explorer(control_points: ArrayLike | None = None, degree: int = 3) -> 
     def setup(fig):
         ax = fig.add_subplot()
         polygon = plot_polygon(ax, points)[0]
-        plain = curves.NURBS(points, np.ones(len(points)), degree=degree)
         reference = _draw(ax, plain, color=COLORS["control"], lw=1.2, ls="--")
         reference.set_label("all weights 1")
         line = _draw(ax, plain, label="NURBS")
