@@ -430,9 +430,10 @@ def test_build_writes_an_offline_site_and_never_touches_the_notebooks(course, tm
     data = json.loads(
         player.split('<script type="application/json">', 1)[1].split("</script>", 1)[0]
     )
-    # a slider from 0 to 2 in steps of 0.01 shows 11 of its values, 1.0 (the start) among them
-    assert len(ranges) == 1 and ranges[0]["max"] == "10" and data["labels"][0][5] == "1.00"
-    assert len(set(data["pictures"])) == 11
+    # a slider from 0 to 2 in steps of 0.01 shows 6 values 0.4 apart and its start, 1.0
+    assert data["labels"][0] == ["0.00", "0.40", "0.80", "1.00", "1.20", "1.60", "2.00"]
+    assert len(ranges) == 1 and ranges[0]["max"] == "6" and ranges[0]["value"] == "3"
+    assert len(set(data["pictures"])) == 7
     assert re.search(r"<img[^>]+src=\"data:image/png;base64,", player)
     assert 'id="_anim_img' in page and "Next frame" in page
     assert "1.414214" in page  # the printed output is in the page

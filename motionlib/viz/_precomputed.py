@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 #: At most this many values per slider (evenly spread over its range, its start among them).
-MAX_STEPS = 11
+MAX_STEPS = 6
 #: Resolution of the precomputed pictures (matplotlib's inline pictures are 72 dpi too).
 DPI = 72
 
