@@ -1,8 +1,9 @@
 """Pictures of Lesson 1, *Interpolation*: keys, continuity, local control and the curve families.
 
 Static figures return the :class:`matplotlib.figure.Figure` they draw; explorers return the
-``ipywidgets.interactive`` panel made by :func:`motionlib.viz.explore` (its first slider always
-changes the picture); the animation returns JavaScript HTML from
+panel made by :func:`motionlib.viz.explorer` or :func:`motionlib.viz.explore` (in JupyterLab a
+live canvas whose keys or control points can be dragged; elsewhere an ``ipywidgets.interactive``
+panel; its first slider always changes the picture); the animation returns JavaScript HTML from
 :func:`motionlib.viz.animation_html`. The curves themselves come from :mod:`motionlib.curves`;
 this module only draws them.
 """
