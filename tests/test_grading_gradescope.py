@@ -88,7 +88,7 @@ def test_run_autograder_writes_results_json(bundle, tmp_path):
     done, results = run_autograder(root)
     assert done.returncode == 0, done.stderr
     assert results["score"] == 7
-    assert results["output_format"] == "md" and "public checks 5 / 6" in results["output"]
+    assert results["output_format"] == "md" and "public checks 6 / 7.5" in results["output"]
     assert results["extra_data"]["sandbox"] == "jail"
     tests = results["tests"]
     assert sum(t["max_score"] for t in tests) == 13 and sum(t["score"] for t in tests) == 7
@@ -107,7 +107,7 @@ def test_run_autograder_writes_results_json(bundle, tmp_path):
     }
     for t in hidden:
         assert t["name"].split(": ", 1)[1] not in results["output"]
-    assert "Hidden checks worth 7 more points" in results["output"]
+    assert "Hidden checks worth 5.5 more points" in results["output"]
 
 
 def test_run_autograder_with_hostile_and_missing_submissions(bundle, tmp_path):
