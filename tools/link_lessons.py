@@ -45,7 +45,8 @@ def exercise_links(solutions: Path, topic: str) -> dict[str, list[tuple[str, str
             if name and sections[-1][1] is None:
                 sections[-1][1] = name
     links: dict[str, list[tuple[str, str, str]]] = {}
-    pattern = re.compile(rf"\.\./lessons/{re.escape(topic)}\.ipynb#([^)\s]+)\)")
+    # balanced parentheses are allowed in a Markdown link destination, as in "$G(u)$"
+    pattern = re.compile(rf"\.\./lessons/{re.escape(topic)}\.ipynb#((?:[^()\s]|\([^()\s]*\))+)\)")
     for heading, name, texts in sections:
         if name is None:
             continue
