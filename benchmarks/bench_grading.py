@@ -210,7 +210,7 @@ def run(quick: bool) -> list[Result]:
         Result(
             f"grade {count} notebooks (--jobs 2) vs nbgrader autograde",
             ours / theirs,
-            1.0,
+            0.5,  # issue 10: at most half of nbgrader's time in the same run
             "time ratio",
             f"ours {_fmt(ours)}, nbgrader {_fmt(theirs)}",
         )
