@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import nbformat
+import numpy as np
 import pytest
 
 from motionlib.grading import values
@@ -293,3 +294,12 @@ def test_a_library_answer_that_earns_points_is_reported(library_sets):
         "an answer of smoothstep that calls motionlib's own implementation earns 5/5 points: "
         "the graded kernel must not reach the library's answer (declare fewer modules)"
     ]
+
+
+def test_zeros_of_the_expected_shape_never_echo_the_expected_value():
+    from motionlib.grading.validate import _zeros
+
+    assert _zeros("C1") == "" and _zeros({"kind": "G1", "gap": 0.5}) == {"kind": "", "gap": 0.0}
+    assert _zeros([True, 3, (2.5, np.ones(2))])[:2] == [False, 0]
+    assert np.array_equal(_zeros([True, 3, (2.5, np.ones(2))])[2][1], np.zeros(2))
+    assert _zeros(np.arange(3)).dtype == np.arange(3).dtype and not _zeros(np.arange(3)).any()

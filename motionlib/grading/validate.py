@@ -266,7 +266,12 @@ def check_seeds(exercise_set: ExerciseSet, report: SetReport, count: int = SEEDS
 
 
 def _zeros(value: Any) -> Any:
-    """Zeros shaped like ``value``: arrays, numbers and booleans, inside lists and dicts."""
+    """Zeros shaped like ``value``: arrays, numbers and booleans, inside lists and dicts.
+
+    A string becomes ``""`` (an empty answer, never the expected string itself).
+    """
+    if isinstance(value, str):
+        return ""
     if isinstance(value, np.ndarray):
         return np.zeros_like(value)
     if isinstance(value, bool):
