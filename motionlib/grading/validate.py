@@ -266,8 +266,10 @@ def check_seeds(exercise_set: ExerciseSet, report: SetReport, count: int = SEEDS
 
 
 def _zeros(value: Any) -> Any:
-    """Zeros shaped like ``value``: arrays, numbers and booleans, inside lists and dicts; the
-    empty string for a string (an answer returned unchanged would be no mutant at all)."""
+    """Zeros shaped like ``value``: arrays, numbers and booleans, inside lists and dicts.
+
+    A string becomes ``""`` (an empty answer, never the expected string itself).
+    """
     if isinstance(value, str):
         return ""
     if isinstance(value, np.ndarray):
