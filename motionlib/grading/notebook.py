@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from . import library, spec
+from ._parse import parse
 from .spec import Exercise
 
 #: Largest notebook file read (bytes).
@@ -140,7 +141,7 @@ def read_notebook(path: str | Path) -> Notebook:
 def defined_functions(source: str) -> set[str]:
     """Names of the functions a cell defines at top level (parsed, never run)."""
     try:
-        tree = ast.parse(_without_magics(source))
+        tree = parse(_without_magics(source))
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return set()
     return {

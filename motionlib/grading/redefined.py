@@ -12,6 +12,8 @@ import ast
 from collections.abc import Sequence
 from typing import Any
 
+from ._parse import parse
+
 
 def _without_magics(source: str) -> str:
     return "\n".join(
@@ -22,7 +24,7 @@ def _without_magics(source: str) -> str:
 def _definition(source: str, name: str) -> str | None:
     """The code of the last top-level ``def name`` of ``source`` (positions dropped), if any."""
     try:
-        tree = ast.parse(_without_magics(source))
+        tree = parse(_without_magics(source))
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return None
     found = None
