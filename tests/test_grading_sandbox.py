@@ -123,7 +123,7 @@ def test_the_uid_sandbox_refuses_while_its_kernels_could_read_the_solutions(othe
         assert done.returncode == 1, done.stdout + done.stderr
         assert "the uid sandbox refuses to grade" in done.stderr
         assert str(solutions) in done.stderr and f"chmod -R go-rwx {solutions}" in done.stderr
-        assert not (private / "out" / "grades.csv").exists()  # nothing graded
+        assert not (private / "out").exists()  # nothing graded, no folder left behind
         subprocess.run(["chmod", "-R", "go-rwx", str(solutions)], check=True)
         done = subprocess.run(command, capture_output=True, text=True, timeout=600)
         assert done.returncode == 0, done.stdout + done.stderr
