@@ -18,7 +18,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 settings.register_profile("course", deadline=None, max_examples=100, derandomize=False)
-settings.load_profile("course")
+# CI (CI=true) draws the same examples on every run, so that a submission's CI result does not
+# depend on the luck of the draw; developers' runs keep exploring new examples.
+settings.register_profile("ci", parent=settings.get_profile("course"), derandomize=True)
+settings.load_profile("ci" if os.environ.get("CI") == "true" else "course")
 
 
 def pytest_ignore_collect(collection_path, config):
@@ -63,14 +66,11 @@ def pytest_configure(config):
                 stdin=subprocess.DEVNULL,
             )
         )
+    # Tests read the pids here: ``from conftest import ...`` can find tests/browser/conftest.py.
+    config.busy_pids = [p.pid for p in _BUSY]
     if count:
         pids = ", ".join(str(p.pid) for p in _BUSY)
         print(f"--busy: {count} busy processes beside the tests (pids {pids})", flush=True)
-
-
-def busy_processes() -> list[int]:
-    """The pids of the busy processes this session started (for tests of the option)."""
-    return [p.pid for p in _BUSY if p.poll() is None]
 
 
 def pytest_unconfigure(config):

@@ -27,11 +27,10 @@ def _busy_children(parent: int) -> list[int]:
 
 
 def test_busy_processes_match_the_option(request):
-    from conftest import busy_processes
-
     wanted = request.config.getoption("--busy")
-    assert _busy_children(os.getpid()) == sorted(busy_processes())
-    assert len(busy_processes()) == wanted
+    started = request.config.busy_pids
+    assert len(started) == wanted
+    assert _busy_children(os.getpid()) == sorted(started)  # all running, as children of pytest
 
 
 def test_busy_two_runs_two_loops_and_stops_them():

@@ -29,3 +29,26 @@ def test_parse_from_many_threads_gives_one_answer():
         t.join()
     assert errors == []
     assert results.count(expected) == 8 * 40 and results.count(True) == 8 * 40
+
+
+def test_a_collision_with_another_threads_parse_is_retried(monkeypatch):
+    calls = []
+    real = ast.parse
+
+    def flaky(source, *args, **kwargs):
+        calls.append(source)
+        if len(calls) <= 2:
+            raise SystemError("AST constructor recursion depth mismatch (before=42, after=53)")
+        return real(source, *args, **kwargs)
+
+    monkeypatch.setattr(ast, "parse", flaky)
+    assert ast.dump(parse("x = 1")) == ast.dump(real("x = 1"))
+    assert len(calls) == 3
+
+
+def test_a_parse_that_keeps_colliding_costs_only_the_redefinition_note(monkeypatch):
+    def always(source, *args, **kwargs):
+        raise SystemError("AST constructor recursion depth mismatch")
+
+    monkeypatch.setattr(ast, "parse", always)
+    assert _definition(DEEP, "lerp") is None

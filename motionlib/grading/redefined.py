@@ -25,7 +25,9 @@ def _definition(source: str, name: str) -> str | None:
     """The code of the last top-level ``def name`` of ``source`` (positions dropped), if any."""
     try:
         tree = parse(_without_magics(source))
-    except (SyntaxError, ValueError, RecursionError, MemoryError):
+    except (SyntaxError, ValueError, RecursionError, MemoryError, SystemError):
+        # SystemError: CPython 3.11's cross-thread AST race, past its retries (see _parse);
+        # the redefinition note is optional, so it is dropped rather than failing a grade
         return None
     found = None
     for node in tree.body:
