@@ -82,3 +82,27 @@ def call(function: Callable[..., Any], inputs: dict[str, Any]) -> tuple[Any, str
         raise
     except BaseException as exc:
         return None, describe_exception(exc)
+
+
+def encoded_answers(
+    function: Callable[..., Any], inputs: list[dict[str, Any]]
+) -> list[tuple[str | None, str | None]]:
+    """``function`` called on each case (a fresh copy of its inputs), as the grader receives a
+    kernel's answers: ``(encoded result, None)`` or ``(None, error message)`` per case.
+
+    ``validate`` and its teaching checks run the instructor's mutants and variants this way, so
+    that they are judged exactly as students' results are.
+    """
+    from . import values
+
+    answers: list[tuple[str | None, str | None]] = []
+    for case in inputs:
+        result, error = call(function, values.roundtrip(case))
+        if error is not None:
+            answers.append((None, error))
+            continue
+        try:
+            answers.append((values.dumps(result), None))
+        except Exception as exc:
+            answers.append((None, f"the result cannot be encoded ({exc})"))
+    return answers

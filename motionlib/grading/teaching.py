@@ -24,14 +24,13 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from . import values
-from .calling import call
+from .calling import encoded_answers
 from .grader import judge, plan, student_seed
 from .notebook import BEGIN, END, ExerciseSet
 from .public import public_exercise, run_exercise
@@ -246,20 +245,6 @@ def _run_of_expected(tokens: list[str], runs: list[list[float]]) -> str | None:
     return None
 
 
-def _answers(function: Callable[..., Any], inputs: list[dict[str, Any]]) -> list:
-    answers = []
-    for case in inputs:
-        result, error = call(function, values.roundtrip(case))
-        if error is not None:
-            answers.append((None, error))
-            continue
-        try:
-            answers.append((values.dumps(result), None))
-        except Exception as exc:
-            answers.append((None, f"the result cannot be encoded ({exc})"))
-    return answers
-
-
 def _check_variants(exercise: Exercise, plans: list[list[Any]]) -> list[str]:
     """Problems: a variant (a correct answer) that loses points on some check."""
     problems = []
@@ -269,7 +254,7 @@ def _check_variants(exercise: Exercise, plans: list[list[Any]]) -> list[str]:
             for planned in planned_all:
                 if planned.exercise is not exercise:
                     continue
-                outcome = judge(planned, _answers(variant.function, planned.inputs))
+                outcome = judge(planned, encoded_answers(variant.function, planned.inputs))
                 if outcome.score < outcome.points and planned.check.name not in lost:
                     lost.append(planned.check.name)
                     detail = (outcome.details or outcome.messages or ["failed"])[0]

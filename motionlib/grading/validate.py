@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from . import values
-from .calling import call
+from .calling import call, encoded_answers
 from .grader import (
     GraderError,
     Planned,
@@ -101,22 +101,6 @@ class Report:
         return "\n".join(lines)
 
 
-def _mutant_answers(
-    mutant: Callable[..., Any], inputs: list[dict[str, Any]]
-) -> list[tuple[str | None, str | None]]:
-    answers = []
-    for case in inputs:
-        result, error = call(mutant, values.roundtrip(case))
-        if error is not None:
-            answers.append((None, error))
-            continue
-        try:
-            answers.append((values.dumps(result), None))
-        except Exception as exc:
-            answers.append((None, f"the mutant's result cannot be encoded ({exc})"))
-    return answers
-
-
 def check_mutants(exercise_set: ExerciseSet, report: SetReport) -> None:
     """Every hidden check loses points on some mutant, for every pseudo-student."""
     plans = {student: plan(exercise_set, student_seed(0, student)) for student in STUDENTS}
@@ -136,7 +120,7 @@ def check_mutants(exercise_set: ExerciseSet, report: SetReport) -> None:
                     planned = next(
                         p for p in planned_all if p.exercise is exercise and p.check is check
                     )
-                    outcome = judge(planned, _mutant_answers(mutant, planned.inputs))
+                    outcome = judge(planned, encoded_answers(mutant, planned.inputs))
                     caught = caught and outcome.score < outcome.points
                 if caught:
                     caught_by.append(getattr(mutant, "__name__", "a mutant"))
@@ -152,7 +136,7 @@ def check_mutants(exercise_set: ExerciseSet, report: SetReport) -> None:
             for planned_all in plans.values():
                 for planned in planned_all:
                     if planned.exercise is exercise and planned.hidden:
-                        outcome = judge(planned, _mutant_answers(mutant, planned.inputs))
+                        outcome = judge(planned, encoded_answers(mutant, planned.inputs))
                         lost = lost or outcome.score < outcome.points
             if not lost:
                 report.notes.append(f"mutant {name} of {exercise.name} passes every hidden check")
