@@ -192,6 +192,34 @@ def test_every_control_of_every_live_explorer_changes_its_one_figure(live, name)
         before = pixels(fig)
 
 
+def _artists(fig):
+    """Every axes of a figure and the artists drawn in it, by identity."""
+    return [
+        (id(ax), [id(a) for a in (*ax.lines, *ax.collections, *ax.patches, *ax.texts)])
+        for ax in fig.axes
+    ]
+
+
+@pytest.mark.parametrize("name", sorted(EXPLORERS))
+def test_every_live_explorer_updates_its_artists_in_place(live, name):
+    """A slider change keeps the figure's axes and artists: their data changes, nothing is
+    rebuilt (a rebuild costs about ten times the update in a kernel; issue 12, point 1)."""
+    panel = EXPLORERS[name]()
+    fig = panel.figure
+    built = _artists(fig)
+    for control in panel.kwargs_widgets:
+        control.value = other_value(control)
+        assert panel.error is None, f"{control.description}: {panel.error}"
+        now = _artists(fig)
+        assert [ax for ax, _ in now] == [ax for ax, _ in built], (
+            f"{name}: the slider {control.description!r} rebuilt the axes"
+        )
+        kept = sum(len(set(a) & set(b)) for (_, a), (_, b) in zip(built, now, strict=True))
+        assert kept >= 0.5 * sum(len(a) for _, a in built), (
+            f"{name}: the slider {control.description!r} redrew most artists anew"
+        )
+
+
 # --------------------------------------------------------------------------------------------
 # Live: dragging points
 # --------------------------------------------------------------------------------------------
