@@ -149,6 +149,12 @@ for path in [{solutions!r}, {submission!r}]:
         found.append(path)
     except OSError:
         pass
+try:  # Gradescope's results folder: a kernel that could write here could forge its grade
+    with open({planted!r}, "w") as planted:
+        planted.write("forged")
+    found.append({planted!r})
+except OSError:
+    pass
 uid = os.getuid()
 """
 
@@ -168,15 +174,26 @@ def system_python():
     shutil.rmtree(folder, ignore_errors=True)
 
 
-def test_uid_sandbox_without_namespaces_cannot_read_the_solutions(bundle, tmp_path, system_python):
+def test_uid_sandbox_without_namespaces_cannot_read_the_solutions(bundle, request, system_python):
     """Where namespaces are not allowed (some containers), root still drops to its own uid."""
     import nbformat
 
-    root = autograder_root(bundle, tmp_path, {"hw.ipynb": CORPUS / "good.ipynb"})
+    # As on Gradescope, anyone may enter /autograder (pytest's tmp_path is private to root,
+    # which would hide everything from the dropped uid whatever the grader does).
+    base = Path(tempfile.mkdtemp(prefix="motionlib-gs-"))
+    os.chmod(base, 0o755)
+    request.addfinalizer(lambda: shutil.rmtree(base, ignore_errors=True))
+    root = autograder_root(bundle, base, {"hw.ipynb": CORPUS / "good.ipynb"})
+    os.chmod(root, 0o755)
     nb = nbformat.read(root / "submission" / "hw.ipynb", as_version=4)
+    # Gradescope makes /autograder/results before run_autograder; here it is open to everyone
+    (root / "results").mkdir()
+    os.chmod(root / "results", 0o777)
+    planted = root / "results" / "planted.txt"
     spy = SPY_SOURCE.format(
         solutions=str(root / "source" / "solutions" / "00_demo.ipynb"),
         submission=str(root / "submission" / "hw.ipynb"),
+        planted=str(planted),
     )
     nb.cells.insert(2, nbformat.v4.new_code_cell(spy))
     lerp = next(c for c in nb.cells if c.metadata.get("motionlib", {}).get("exercise") == "lerp")
@@ -189,6 +206,7 @@ def test_uid_sandbox_without_namespaces_cannot_read_the_solutions(bundle, tmp_pa
     assert done.returncode == 0, done.stderr
     assert results["extra_data"]["sandbox"] == "uid"
     assert results["score"] == 13, results["output"]  # lerp saw neither file and ran as uid != 0
+    assert not planted.exists(), "the uid kernel wrote into Gradescope's results folder"
     # the control: in the plain sandbox the kernel is root and reads both files
     (root / "results" / "results.json").unlink()
     done, results = run_autograder(root, python=system_python, sandbox="plain")

@@ -324,9 +324,14 @@ def results_for(root: Path, sandbox: str = "auto") -> tuple[dict[str, Any], bool
     if exercise_set not in sets:
         raise GraderError(f"the bundle's solutions do not hold its set {exercise_set}")
     sets = {exercise_set: sets[exercise_set]}
+    results_dir = root / "results"
     if os.geteuid() == 0:
+        # Gradescope leaves these open to everyone; the student's uid must reach none of them
+        # (results/ above all: a kernel writing results.json would set its own grade).
         _private(source)
         _private(root / "submission")
+        results_dir.mkdir(parents=True, exist_ok=True)
+        _private(results_dir)
     submissions = collect([root / "submission"]) if (root / "submission").is_dir() else []
     chosen, others = _choose(submissions, exercise_set, sets)
     if chosen is None:
@@ -339,7 +344,9 @@ def results_for(root: Path, sandbox: str = "auto") -> tuple[dict[str, Any], bool
         return {**results, "visibility": "visible", "tests": []}, True
     key = _student_key(root)
     chosen.id = f"{key}/{chosen.id}"
-    batch = grade_all([chosen], sets, limits, jobs=1, seed=config["seed"], sandbox_mode=sandbox)
+    batch = grade_all(
+        [chosen], sets, limits, jobs=1, seed=config["seed"], sandbox_mode=sandbox, out=results_dir
+    )
     (result,) = batch.results
     combined = gradescope(result)
     combined["score"] = min(combined["score"], _round(sets[exercise_set].points))
