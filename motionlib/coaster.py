@@ -265,7 +265,9 @@ def _felt_across(tangent: FloatArray, kappa_n: FloatArray, v: FloatArray, g: flo
     return felt - _dot(felt, tangent)[:, None] * tangent
 
 
-def _cart_roll(across: FloatArray, reference: Frames, g: float) -> tuple[FloatArray, FloatArray]:
+def _cart_roll(
+    across: FloatArray, reference: Frames, g: float, closed: bool = False
+) -> tuple[FloatArray, FloatArray]:
     """The cart's roll from the reference frame, sample by sample, and the cart's ups.
 
     ``theta`` is the angle of the felt acceleration across the track, measured from the
@@ -275,6 +277,12 @@ def _cart_roll(across: FloatArray, reference: Frames, g: float) -> tuple[FloatAr
     sample to the next: it went through nearly zero in between) and is kept where it turned.
     Between firm samples the roll is interpolated (by sample index); before the first and
     after the last it is carried over. If no sample is firm, the strongest one steers.
+
+    ``closed``: the samples go once around a closed track (the last is the first again) and
+    the reference frame is periodic. Feeble samples at the ends are then interpolated across
+    the seam, from the last firm sample to the first one of the next lap, so that the lap
+    closes: the roll comes back to its start plus whole turns (unless the felt direction
+    comes back half a turn off, which the caller reports).
     """
     r, b = np.atleast_2d(reference.normal), np.atleast_2d(reference.binormal)
     theta = np.arctan2(_dot(across, b), _dot(across, r))
@@ -295,7 +303,16 @@ def _cart_roll(across: FloatArray, reference: Frames, g: float) -> tuple[FloatAr
     reversed_ = np.cos(np.diff(angle)) < np.cos(REVERSAL)
     flips = np.concatenate([[0.0], np.cumsum(np.where(reversed_, np.pi, 0.0))])
     angle = np.unwrap(angle + flips + (np.pi if first_up[2] < 0 else 0.0))
-    roll = np.interp(np.arange(len(theta)), firm, angle)
+    index = firm
+    if closed and np.cos(angle[-1] - angle[0]) >= 0:
+        period = len(theta) - 1
+        turns = 2 * np.pi * np.round((angle[-1] - angle[0]) / (2 * np.pi))
+        before = [firm[-1] - period] if firm[-1] - period < firm[0] else []
+        after = [firm[0] + period] if firm[0] + period > firm[-1] else []
+        index = np.concatenate([before, firm, after])
+        angle = np.concatenate([angle[-1:] - turns if before else [], angle,
+                                angle[:1] + turns if after else []])  # fmt: skip
+    roll = np.interp(np.arange(len(theta)), index, angle)
     up = np.cos(roll)[:, None] * r + np.sin(roll)[:, None] * b
     return roll, up
 
@@ -514,7 +531,7 @@ class Ride:
         u = np.asarray(self.arc.parameter(s), dtype=float)
         tangent, kappa_n, v, g = _track_samples(self.track, u, self.speed(s), self.g)
         reference = rotation_minimizing(self.track, u, closed=True)
-        roll, up = _cart_roll(_felt_across(tangent, kappa_n, v, g), reference, g)
+        roll, up = _cart_roll(_felt_across(tangent, kappa_n, v, g), reference, g, closed=True)
         if np.cos(roll[-1] - roll[0]) < 0:
             turn = s[np.argmax(np.abs(roll - roll[0]) > np.pi / 2)]
             raise ValueError(

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from _curvetools import left_derivative
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad, solve_ivp
 from scipy.interpolate import CubicSpline
@@ -511,6 +511,7 @@ def test_ride_queries_reject_bad_arc_lengths_and_times(ride):
 
 @settings(max_examples=25, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1), lift=st.floats(1.0, 6.0))
+@example(seed=17003608, lift=6.0)  # the station is feeble: the lap closed 0.011 off
 def test_random_rides_conserve_energy_keep_v_continuous_and_never_flip(seed, lift):
     ride = coaster.Ride(coaster.closed_track(random_track(seed)), lift_speed=lift, samples=512)
     s = np.linspace(0, ride.length, 1500)
