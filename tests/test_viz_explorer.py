@@ -7,6 +7,8 @@ the angle it was turned to. Every explorer of the five lessons is checked live: 
 changes the picture and no callback raises.
 """
 
+import warnings
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -340,3 +342,11 @@ def test_handle_positions_are_the_points_as_figure_fractions_from_the_top_left(l
         assert fx * width == pytest.approx(x, abs=0.05) and (1 - fy) * height == pytest.approx(
             y, abs=0.05
         )
+
+
+def test_a_live_figure_raises_no_warning(live):
+    """ipympl's toolbar warns (traitlets DeprecationWarning) on every canvas: 50 lines of noise
+    in the suite and in a user's log, for nothing they can change."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        _explorer._live_figure(3, 2)

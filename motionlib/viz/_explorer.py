@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -102,7 +103,13 @@ def _live_figure(width: float, height: float):
 
     fig = Figure(figsize=(width, height))
     canvas = Canvas(fig)
-    FigureManager(canvas, 0)
+    with warnings.catch_warnings():
+        # ipympl 0.10's Toolbar passes the canvas on to traitlets' HasTraits.__init__, which
+        # warns about it each time; the toolbar works (and is hidden here anyway).
+        warnings.filterwarnings(
+            "ignore", r"Passing unrecognized arguments to super\(Toolbar\)", DeprecationWarning
+        )
+        FigureManager(canvas, 0)
     canvas.header_visible = False
     canvas.footer_visible = False
     canvas.toolbar_visible = False
