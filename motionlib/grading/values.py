@@ -173,6 +173,41 @@ def _reject_constant(name: str) -> Any:
     raise ValueError(f"{name} is not JSON")
 
 
-def roundtrip(value: Any) -> Any:
-    """``decode(encode(value))``: what the other side of a process boundary would see."""
-    return decode(json.loads(json.dumps(encode(value), allow_nan=False)))
+def roundtrip(value: Any, depth: int = 0) -> Any:
+    """``decode(encode(value))``: what the other side of a process boundary would see.
+
+    Computed without the text in between (``validate`` calls this about a million times; the
+    ``.npy`` and JSON detour cost 95% of it): each branch gives what :func:`decode` makes of
+    what :func:`encode` writes. An array becomes a fresh copy in the memory order ``numpy.save``
+    keeps (Fortran only for an array that is Fortran- but not C-contiguous), and data nested
+    deeper than :data:`MAX_DEPTH` or an array over :data:`MAX_ELEMENTS` raises
+    :class:`EncodingError`, as decoding them does. ``tests/test_grading_values.py`` compares the
+    two ways on generated values.
+    """
+    if depth > MAX_DEPTH:
+        raise EncodingError("the value is nested too deeply")
+    kind = type(value)
+    if value is None or kind is bool or kind is str:
+        return value
+    if kind is int:
+        return value if abs(value) < 2**63 else float(value)
+    if kind is float:
+        return value
+    if kind is np.ndarray:
+        if value.dtype.kind not in ARRAY_KINDS or value.dtype.fields is not None:
+            return Unsupported(f"{ARRAY_PREFIX}{value.dtype}")
+        if value.size > MAX_ELEMENTS:
+            raise EncodingError("an array is structured or too large")
+        fortran = value.flags.f_contiguous and not value.flags.c_contiguous
+        return np.array(value, order="F" if fortran else "C", copy=True)
+    if isinstance(value, np.generic) and kind.__module__ == "numpy":
+        if value.dtype.kind in "biuf":
+            return roundtrip(value.item(), depth)
+        return Unsupported(f"numpy {value.dtype} scalar")
+    if kind is list or kind is tuple:
+        return [roundtrip(item, depth + 1) for item in value]
+    if kind is dict:
+        if not all(type(key) is str for key in value):
+            return Unsupported("dict with keys that are not strings")
+        return {key: roundtrip(item, depth + 1) for key, item in value.items()}
+    return Unsupported(_type_name(value))
