@@ -1,8 +1,9 @@
 """Pictures of Lesson 4, *Path following*: moving frames, cameras, banking, and the roller coaster.
 
-Static figures return the :class:`matplotlib.figure.Figure` they draw; explorers return the
-``ipywidgets.interactive`` panel made by :func:`motionlib.viz.explore` (its first slider always
-changes the picture); animations return JavaScript HTML from :func:`motionlib.viz.animation_html`.
+Static figures return the :class:`matplotlib.figure.Figure` they draw; explorers are declared
+with :func:`motionlib.viz.explorer` (the figure is built once and its artists are updated in
+place when a control moves, so that a 3-D view turned with the mouse stays turned; the first
+slider always changes the picture) and return its panel; animations return JavaScript HTML from :func:`motionlib.viz.animation_html`.
 The frames come from :mod:`motionlib.frames` and the ride from :mod:`motionlib.coaster`; this
 module only draws them.
 
@@ -31,7 +32,9 @@ from .._validate import (
     shape_output,
 )
 from ..curves.base import is_curve
-from ._common import COLORS, animation_html, explore, figure, float_slider, int_slider
+from ._arrows3d import arrow3d
+from ._common import COLORS, animation_html, figure, float_slider, int_slider
+from ._explorer import explorer
 
 __all__ = [
     "COASTER_POINTS",
@@ -281,21 +284,15 @@ _GLIDER_COLORS = [COLORS["highlight"], COLORS["keys"]]
 
 
 def _arrows(ax, base: FloatArray, vectors: dict[str, FloatArray], length: float) -> list:
-    """3-D arrows from ``base`` (one per named direction), coloured tangent/normal/binormal."""
+    """3-D arrows from ``base`` (one per named direction), coloured tangent/normal/binormal.
+
+    Returns the :class:`motionlib.viz._arrows3d.Arrow3D` of each, to be moved in place.
+    """
     colors = [COLORS["highlight"], COLORS["second"], COLORS["third"]]
-    drawn = []
-    for (label, v), color in zip(vectors.items(), colors, strict=False):
-        drawn.append(
-            ax.quiver(
-                *base,
-                *(length * np.asarray(v)),
-                color=color,
-                lw=2,
-                label=label,
-                arrow_length_ratio=0.2,
-            )
-        )
-    return drawn
+    return [
+        arrow3d(ax, base, length * np.asarray(v), color, label=label, lw=2, ratio=0.2)
+        for (label, v), color in zip(vectors.items(), colors, strict=False)
+    ]
 
 
 # --------------------------------------------------------------------------------------------
@@ -324,28 +321,37 @@ def frame_explorer(curve: Any = None, samples: int = 241):
     size = float(np.max(np.ptp(points, axis=0)))
     import ipywidgets as widgets
 
-    def draw(position: float, kind: str) -> None:
-        i = round(position * (count - 1))
-        f, fr = kinds[kind], kinds["frenet"]
-        fig, ax = figure(5.2, 4.4, projection="3d")
+    def setup(fig):
+        ax = fig.add_subplot(projection="3d")
         ax.plot(*points.T, color=COLORS["control"], lw=1.5)
-        ax.plot(*points[: i + 1].T, color=COLORS["curve"], lw=2.5)
-        ax.scatter(*points[i], color=COLORS["keys"], s=30)
-        _arrows(
-            ax, points[i], {"T": f.tangent[i], "N": f.normal[i], "B": f.binormal[i]}, 0.25 * size
-        )
+        (flown,) = ax.plot([], [], [], color=COLORS["curve"], lw=2.5)
+        (dot,) = ax.plot([], [], [], "o", color=COLORS["keys"], ms=6)
+        zero = np.zeros(3)
+        arrows = _arrows(ax, points[0], {"T": zero, "N": zero, "B": zero}, 0.25 * size)
         _box(ax, points)
-        ax.set_title(
-            f"{_TITLES[kind]} at u = {u[i]:.2f}:  kappa = {fr.curvature[i]:.3f}, "
-            f"tau = {fr.torsion[i]:.3f}",
-            fontsize=9,
-        )
         ax.legend(loc="upper left", fontsize=8)
         _label_axes(ax)
+        ax.set_title(" ", fontsize=9)
         fig.tight_layout()
 
-    return explore(
-        draw,
+        def update(position: float, kind: str) -> None:
+            i = round(position * (count - 1))
+            f, fr = kinds[kind], kinds["frenet"]
+            flown.set_data_3d(*points[: i + 1].T)
+            dot.set_data_3d(*points[i : i + 1].T)
+            for arrow, v in zip(arrows, (f.tangent[i], f.normal[i], f.binormal[i]), strict=True):
+                arrow.move(points[i], 0.25 * size * v)
+            ax.set_title(
+                f"{_TITLES[kind]} at u = {u[i]:.2f}:  kappa = {fr.curvature[i]:.3f}, "
+                f"tau = {fr.torsion[i]:.3f}",
+                fontsize=9,
+            )
+
+        return update
+
+    return explorer(
+        setup,
+        (5.2, 4.4),
         position=float_slider(0.3, 0.0, 1.0, 0.01, "position"),
         kind=widgets.Dropdown(options=["frenet", "rmf"], value="frenet", description="frame"),
     )
@@ -586,40 +592,43 @@ def flight_explorer(curve: Any = None, samples: int = 200):
     _check_curve(curve)
     count = _frame_count(samples, "samples", 10, 2000)
     poses = {kind: fly(curve, kind, count) for kind in ORIENTATIONS}
+    matrices = {kind: pose.matrices() for kind, pose in poses.items()}
     points = poses["rmf"].positions
     size = float(np.max(np.ptp(points, axis=0)))
     floor = float(points[:, 2].min()) - 0.15 * size
     import ipywidgets as widgets
 
-    def draw(t: float, frame: str) -> None:
-        i = round(t * (count - 1))
-        pose = poses[frame]
-        fig, ax = figure(5.6, 4.2, projection="3d")
+    def setup(fig):
+        ax = fig.add_subplot(projection="3d")
         ax.plot(*points.T, color=COLORS["control"], lw=1.2)
-        ax.plot(*points[: i + 1].T, color=COLORS["curve"], lw=2.2)
+        (flown,) = ax.plot([], [], [], color=COLORS["curve"], lw=2.2)
         _ground(ax, points, floor)
-        trail = range(max(0, i - 40), i, 10)
-        faces = [
-            face for j in trail for face in _glider(points[j], pose.matrices()[j], 0.06 * size)
-        ]
-        if faces:
-            ax.add_collection3d(Poly3DCollection(faces, facecolor=COLORS["control"], alpha=0.35))
-        ax.add_collection3d(
-            Poly3DCollection(
-                _glider(points[i], pose.matrices()[i], 0.08 * size),
-                facecolors=_GLIDER_COLORS,
-                edgecolor="k",
-                lw=0.5,
-            )
-        )
+        trail = Poly3DCollection([], facecolor=COLORS["control"], alpha=0.35)
+        ax.add_collection3d(trail)
+        glider = Poly3DCollection([], facecolors=_GLIDER_COLORS, edgecolor="k", lw=0.5)
+        ax.add_collection3d(glider)
         _box(ax, points, floor=floor)
         ax.view_init(elev=28, azim=-60)
-        ax.set_title(f"{_TITLES[frame]}, t = {t:.2f}", fontsize=10)
         _label_axes(ax)
+        ax.set_title(" ", fontsize=10)
         fig.tight_layout()
 
-    return explore(
-        draw,
+        def update(t: float, frame: str) -> None:
+            i = round(t * (count - 1))
+            m = matrices[frame]
+            flown.set_data_3d(*points[: i + 1].T)
+            earlier = range(max(0, i - 40), i, 10)
+            trail.set_verts(
+                [face for j in earlier for face in _glider(points[j], m[j], 0.06 * size)]
+            )
+            glider.set_verts(_glider(points[i], m[i], 0.08 * size))
+            ax.set_title(f"{_TITLES[frame]}, t = {t:.2f}", fontsize=10)
+
+        return update
+
+    return explorer(
+        setup,
+        (5.6, 4.2),
         t=float_slider(0.35, 0.0, 1.0, 0.01, "t"),
         frame=widgets.Dropdown(options=list(ORIENTATIONS), value="frenet", description="frame"),
     )
@@ -828,24 +837,33 @@ def banking_explorer(curve: Any = None):
     size = float(np.max(np.ptp(dense, axis=0)))
     floor = float(dense[:, 2].min()) - 0.15 * size
 
-    def draw(speed: float, gain: float) -> None:
-        banked = frames.bank(upright, kappa, speed, gain=gain)
-        fig, ax = figure(5.6, 4.2, projection="3d")
+    def setup(fig):
+        ax = fig.add_subplot(projection="3d")
         ax.plot(*dense.T, color=COLORS["control"], lw=1.2)
         _ground(ax, dense, floor)
-        m = banked.matrices()
-        faces = [face for i in range(len(points)) for face in _glider(points[i], m[i], 0.07 * size)]
-        ax.add_collection3d(
-            Poly3DCollection(faces, facecolors=_GLIDER_COLORS * len(points), edgecolor="k", lw=0.4)
+        gliders = Poly3DCollection(
+            [], facecolors=_GLIDER_COLORS * len(points), edgecolor="k", lw=0.4
         )
+        ax.add_collection3d(gliders)
         _box(ax, dense, floor=floor)
         ax.view_init(elev=20, azim=-75)
-        largest = np.degrees(np.max(np.abs(frames.bank_angles(upright, kappa, speed, gain=gain))))
-        ax.set_title(f"banked for v = {speed:.1f}: largest lean {largest:.0f} deg", fontsize=10)
+        ax.set_title(" ", fontsize=10)
         fig.tight_layout()
 
-    return explore(
-        draw,
+        def update(speed: float, gain: float) -> None:
+            m = frames.bank(upright, kappa, speed, gain=gain).matrices()
+            gliders.set_verts(
+                [face for i in range(len(points)) for face in _glider(points[i], m[i], 0.07 * size)]
+            )
+            phi = frames.bank_angles(upright, kappa, speed, gain=gain)
+            largest = np.degrees(np.max(np.abs(phi)))
+            ax.set_title(f"banked for v = {speed:.1f}: largest lean {largest:.0f} deg", fontsize=10)
+
+        return update
+
+    return explorer(
+        setup,
+        (5.6, 4.2),
         speed=float_slider(6.0, 0.0, 12.0, 0.5, "speed"),
         gain=float_slider(1.0, 0.0, 2.0, 0.1, "gain"),
     )
@@ -912,20 +930,44 @@ def smoothing_explorer(points: ArrayLike | None = None):
     raw = noisy_path() if points is None else as_points(points, "points", min_count=5, dims=(2,))
     import ipywidgets as widgets
 
-    def draw(passes: int, method: str) -> None:
-        smooth = frames.smooth_path(raw, method, passes)
-        _, ax = figure(6, 3.2)
+    most = 40  # the slider's last value
+    # Every path the sliders can ask for, pass by pass; the axis limits hold them all (the
+    # cubic's negative weights may push a point past the drawn ones).
+    smoothed = {}
+    for method in ("linear", "cubic"):
+        steps = [raw]
+        for _ in range(most):
+            steps.append(frames.smooth_path(steps[-1], method, 1))
+        smoothed[method] = steps
+    every = np.concatenate([p for steps in smoothed.values() for p in steps])
+    lo, hi = every.min(axis=0), every.max(axis=0)
+    pad = 0.05 * (hi - lo)
+
+    def setup(fig):
+        ax = fig.add_subplot()
         ax.plot(*raw.T, "o", color=COLORS["control"], ms=3, label="drawn")
-        ax.plot(*smooth.T, ".-", color=COLORS["curve"], lw=1.8, ms=4, label=f"{passes} passes")
-        bend = np.abs(np.diff(smooth, 2, axis=0)).sum()
-        ax.set_title(f"{method} smoothing: total |second difference| {bend:.2f}", fontsize=10)
-        ax.legend(fontsize=8, loc="upper left")
+        (line,) = ax.plot(*raw.T, ".-", color=COLORS["curve"], lw=1.8, ms=4, label="passes")
+        ax.set_xlim(lo[0] - pad[0], hi[0] + pad[0])
+        ax.set_ylim(lo[1] - pad[1], hi[1] + pad[1])
+        label = ax.legend(fontsize=8, loc="upper left").get_texts()[1]
         ax.set_xlabel("x")
         ax.set_ylabel("y")
+        ax.set_title(" ", fontsize=10)
+        fig.tight_layout()  # the live canvas shows the figure as it is: keep the labels inside
 
-    return explore(
-        draw,
-        passes=int_slider(3, 0, 40, description="passes"),
+        def update(passes: int, method: str) -> None:
+            smooth = smoothed[method][passes]
+            line.set_data(*smooth.T)
+            label.set_text(f"{passes} passes")
+            bend = np.abs(np.diff(smooth, 2, axis=0)).sum()
+            ax.set_title(f"{method} smoothing: total |second difference| {bend:.2f}", fontsize=10)
+
+        return update
+
+    return explorer(
+        setup,
+        (6.0, 3.2),
+        passes=int_slider(3, 0, most, description="passes"),
         method=widgets.Dropdown(options=["linear", "cubic"], value="linear", description="method"),
     )
 
@@ -1188,31 +1230,33 @@ def ride_explorer(ride: coaster.Ride):
     size = float(np.max(np.ptp(track, axis=0)))
     speed = ride.speed(lap)
 
-    def draw(t: float) -> None:
-        s = float(ride.distance(t))
-        cart = ride.frames(s)
-        g = ride.g_forces(s)
-        fig, ax = figure(6.0, 4.4, projection="3d")
+    def setup(fig):
+        ax = fig.add_subplot(projection="3d")
         _coloured_track(ax, track, speed)
         _ground(ax, track, 0.0)
-        ax.add_collection3d(
-            Poly3DCollection(
-                _cart(cart.positions, cart.matrices(), 0.07 * size),
-                facecolor=COLORS["highlight"],
-                edgecolor="k",
-                lw=0.4,
-            )
-        )
+        cart = Poly3DCollection([], facecolor=COLORS["highlight"], edgecolor="k", lw=0.4)
+        ax.add_collection3d(cart)
         _box(ax, track, floor=0.0)
         ax.view_init(elev=32, azim=-70)
-        ax.set_title(
-            f"t = {t:.1f} s, s = {s:.0f} m ({coaster.PHASES[ride.phase(s)]}): "
-            f"v = {ride.speed(s):.1f} m/s, {g[1]:.2f} g up, {g[0]:+.2f} g forward",
-            fontsize=9,
-        )
+        ax.set_title(" ", fontsize=9)
         fig.tight_layout()
 
-    return explore(draw, t=float_slider(12.0, 0.0, float(np.floor(ride.lap_time)), 0.5, "t"))
+        def update(t: float) -> None:
+            s = float(ride.distance(t))
+            pose = ride.frames(s)
+            g = ride.g_forces(s)
+            cart.set_verts(_cart(pose.positions, pose.matrices(), 0.07 * size))
+            ax.set_title(
+                f"t = {t:.1f} s, s = {s:.0f} m ({coaster.PHASES[ride.phase(s)]}): "
+                f"v = {ride.speed(s):.1f} m/s, {g[1]:.2f} g up, {g[0]:+.2f} g forward",
+                fontsize=9,
+            )
+
+        return update
+
+    return explorer(
+        setup, (6.0, 4.4), t=float_slider(12.0, 0.0, float(np.floor(ride.lap_time)), 0.5, "t")
+    )
 
 
 def kernel_smoothing_figure(points: ArrayLike | None = None, half_width: int = 3):

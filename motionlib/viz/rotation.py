@@ -3,8 +3,10 @@
 Every picture turns a small airplane made of a few triangles (nose along +x, left wing along
 +y, fin up along +z; the left wing is red and the right one green, as an aircraft's navigation
 lights) or follows the tip of its nose on the unit sphere. Static figures return the
-:class:`matplotlib.figure.Figure` they draw; explorers return the ``ipywidgets.interactive``
-panel made by :func:`motionlib.viz.explore` (their first slider always turns the picture);
+:class:`matplotlib.figure.Figure` they draw; explorers are declared with
+:func:`motionlib.viz.explorer` (the figure is built once and its artists are updated in place
+when a control moves, so that a 3-D view the student turned stays turned; their first slider
+always turns the picture) and return its panel;
 animations return JavaScript HTML from :func:`motionlib.viz.animation_html`. The rotations
 themselves come from :mod:`motionlib.quaternion`; this module only draws them.
 
@@ -27,7 +29,9 @@ from numpy.typing import ArrayLike
 from .. import curves
 from .._validate import FloatArray, as_float_array, as_points, as_scalar, require_finite
 from ..quaternion import Quaternion, RotationSpline, angular_distance, lerp, nlerp, slerp
-from ._common import COLORS, animation_html, explore, figure, float_slider
+from ._arrows3d import arrow3d
+from ._common import COLORS, animation_html, figure, float_slider
+from ._explorer import explorer
 
 # --------------------------------------------------------------------------------------------
 # The airplane
@@ -241,8 +245,8 @@ def _sphere(ax, radius: float = 1.0) -> None:
 
 
 def _arrow3d(ax, start: ArrayLike, vector: ArrayLike, color: str, label: str | None = None):
-    s, v = np.asarray(start, dtype=float), np.asarray(vector, dtype=float)
-    return ax.quiver(*s, *v, color=color, lw=2, arrow_length_ratio=0.12, label=label)
+    """An arrow that an explorer can move (:meth:`motionlib.viz._arrows3d.Arrow3D.move`)."""
+    return arrow3d(ax, start, vector, color, label=label, lw=2, ratio=0.12)
 
 
 def _sampled_speed(q: Quaternion, t: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -295,23 +299,34 @@ def euler_explorer():
     The interactive panel (sliders ``roll``, ``pitch``, ``yaw`` and the plot).
     """
 
-    def draw(roll: float, pitch: float, yaw: float) -> None:
-        angles = np.array([roll, pitch, yaw])
-        _, ax = figure(5.2, 4.4, projection="3d")
-        draw_airplane(ax, euler_quaternion(angles))
-        axes = gimbal_axes(angles)
-        names = ("roll axis", "pitch axis", "yaw axis")
-        colors = (COLORS["highlight"], COLORS["third"], COLORS["curve"])
-        for axis, name, color in zip(axes, names, colors, strict=True):
+    names = ("roll axis", "pitch axis", "yaw axis")
+    colors = (COLORS["highlight"], COLORS["third"], COLORS["curve"])
+
+    def setup(fig):
+        ax = fig.add_subplot(projection="3d")
+        body = draw_airplane(ax)
+        arrows = [
             _arrow3d(ax, -1.4 * axis, 2.8 * axis, color, label=name)
-        between = np.degrees(np.arccos(np.clip(axes[0] @ axes[2], -1.0, 1.0)))
-        lock = "  GIMBAL LOCK" if min(between, 180 - between) < 0.5 else ""
+            for axis, name, color in zip(np.eye(3), names, colors, strict=True)
+        ]
         _space(ax, radius=1.4)
-        ax.set_title(f"roll axis to yaw axis: {between:.0f} deg{lock}", fontsize=10)
         ax.legend(loc="upper left", fontsize=8)
 
-    return explore(
-        draw,
+        def update(roll: float, pitch: float, yaw: float) -> None:
+            angles = np.array([roll, pitch, yaw])
+            body.set_verts(airplane(euler_quaternion(angles))[0])
+            axes = gimbal_axes(angles)
+            for arrow, axis in zip(arrows, axes, strict=True):
+                arrow.move(-1.4 * axis, 2.8 * axis)
+            between = np.degrees(np.arccos(np.clip(axes[0] @ axes[2], -1.0, 1.0)))
+            lock = "  GIMBAL LOCK" if min(between, 180 - between) < 0.5 else ""
+            ax.set_title(f"roll axis to yaw axis: {between:.0f} deg{lock}", fontsize=10)
+
+        return update
+
+    return explorer(
+        setup,
+        (5.2, 4.4),
         roll=float_slider(0.0, -180.0, 180.0, 5.0, "roll (x)"),
         pitch=float_slider(-30.0, -90.0, 90.0, 5.0, "pitch (y)"),
         yaw=float_slider(20.0, -180.0, 180.0, 5.0, "yaw (z)"),
@@ -471,11 +486,24 @@ def axis_angle_figure(
     return fig
 
 
+def _axis_guide(azimuth: float, elevation: float, radius: float) -> FloatArray:
+    """Where an axis of ``azimuth`` and ``elevation`` (radians) points, drawn as one line.
+
+    From the origin along :math:`(\\cos a, \\sin a, 0)` to ``radius``, then up the arc
+    :math:`r(\\cos e \\cos a, \\cos e \\sin a, \\sin e)` for :math:`e` from 0 to the elevation.
+    """
+    e = np.linspace(0.0, elevation, 31)
+    arc = np.stack([np.cos(e) * np.cos(azimuth), np.cos(e) * np.sin(azimuth), np.sin(e)], axis=1)
+    return radius * np.concatenate([[np.zeros(3)], arc])
+
+
 def quaternion_explorer():
     """The rotation :math:`q = (\\cos\\frac{\\theta}{2}, \\sin\\frac{\\theta}{2}\\hat n)` under
     sliders for the angle :math:`\\theta` (0 to 720 degrees) and the axis (azimuth, elevation).
 
-    Left: the airplane turned by ``q`` and the axis. Right: the four components of ``q``. At
+    Left: the airplane turned by ``q`` and the axis; a dotted guide from the origin along the
+    azimuth in the x-y plane, then up the elevation to the axis, shows how the two angles place
+    it. Right: the four components of ``q``. At
     :math:`\\theta = 360°` the airplane is back where it started but :math:`q = -1`; only at
     720 degrees is ``q`` back to 1.
 
@@ -483,28 +511,40 @@ def quaternion_explorer():
     -------
     The interactive panel (sliders ``angle``, ``azimuth``, ``elevation`` and the plot).
     """
+    colors = [COLORS["keys"], COLORS["highlight"], COLORS["third"], COLORS["curve"]]
 
-    def draw(angle: float, azimuth: float, elevation: float) -> None:
-        az, el = np.radians([azimuth, elevation])
-        n = np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
-        q = Quaternion.from_axis_angle(n, np.radians(angle))
-        fig = plt.figure(figsize=(8, 3.8))
+    def setup(fig):
         ax = fig.add_subplot(1, 2, 1, projection="3d")
         bars = fig.add_subplot(1, 2, 2)
-        draw_airplane(ax, q)
-        _arrow3d(ax, -1.4 * n, 2.8 * n, COLORS["keys"], "axis n")
-        _space(ax, radius=1.4, title=f"{angle:.0f} deg about n")
+        body = draw_airplane(ax)
+        arrow = _arrow3d(ax, -1.4 * UP, 2.8 * UP, COLORS["keys"], "axis n")
+        (guide,) = ax.plot([], [], [], color=COLORS["control"], lw=1.2, ls=":")
+        _space(ax, radius=1.4, title=" ")
         ax.legend(loc="upper left", fontsize=8)
-        colors = [COLORS["keys"], COLORS["highlight"], COLORS["third"], COLORS["curve"]]
-        bars.bar(["w", "x", "y", "z"], q.wxyz, color=colors)
+        components = bars.bar(["w", "x", "y", "z"], [1.0, 0.0, 0.0, 0.0], color=colors)
         bars.axhline(0, color=COLORS["control"], lw=0.8)
         bars.set_ylim(-1.05, 1.05)
-        bars.set_title(f"q = ({', '.join(f'{c:.2f}' for c in q.wxyz)})", fontsize=10)
+        bars.set_title(" ", fontsize=10)
         bars.grid(axis="y", alpha=0.3)
         fig.tight_layout()
 
-    return explore(
-        draw,
+        def update(angle: float, azimuth: float, elevation: float) -> None:
+            az, el = np.radians([azimuth, elevation])
+            n = np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+            q = Quaternion.from_axis_angle(n, np.radians(angle))
+            body.set_verts(airplane(q)[0])
+            arrow.move(-1.4 * n, 2.8 * n)
+            guide.set_data_3d(*_axis_guide(az, el, 1.4).T)
+            ax.set_title(f"{angle:.0f} deg about n", fontsize=10)
+            for bar, component in zip(components, q.wxyz, strict=True):
+                bar.set_height(component)
+            bars.set_title(f"q = ({', '.join(f'{c:.2f}' for c in q.wxyz)})", fontsize=10)
+
+        return update
+
+    return explorer(
+        setup,
+        (8.0, 3.8),
         angle=float_slider(90.0, 0.0, 720.0, 10.0, "angle"),
         azimuth=float_slider(0.0, -180.0, 180.0, 10.0, "azimuth"),
         elevation=float_slider(90.0, -90.0, 90.0, 10.0, "elevation"),
@@ -778,16 +818,20 @@ def flight_explorer(
     _method(method)
     lo, hi = flights[method].domain
 
-    def draw(t: float, method: str) -> None:
-        flight = flights[method]
-        _, ax = figure(5.6, 4.6, projection="3d")
-        flight.scene(ax)
-        q, p = flight.pose(t)
-        draw_airplane(ax, q, p, scale=1.4)
-        ax.set_title(f"{method}, t = {t:.2f}", fontsize=10)
+    def setup(fig):
+        ax = fig.add_subplot(projection="3d")
+        flights[method].scene(ax)  # the path and the keys: the same for every method
+        body = draw_airplane(ax, scale=1.4)
+
+        def update(t: float, method: str) -> None:
+            q, p = flights[method].pose(t)
+            body.set_verts(airplane(q, p, 1.4)[0])
+            ax.set_title(f"{method}, t = {t:.2f}", fontsize=10)
+
+        return update
 
     menu = widgets.Dropdown(options=list(METHODS), value=method, description="method")
-    return explore(draw, t=float_slider(lo + 1.25, lo, hi, 0.05, "t"), method=menu)
+    return explorer(setup, (5.6, 4.6), t=float_slider(lo + 1.25, lo, hi, 0.05, "t"), method=menu)
 
 
 def flight_animation(
