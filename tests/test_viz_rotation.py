@@ -18,12 +18,14 @@ import ipywidgets as widgets
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from _viztools import frame_count
+from _livetools import fresh_picture, turn_view
+from _viztools import frame_count, other_value
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from scipy.spatial.transform import Rotation
 
 from motionlib import viz
 from motionlib.quaternion import Quaternion
+from motionlib.viz import _arrows3d as arrows3d
 from motionlib.viz import rotation as pictures
 
 
@@ -361,3 +363,117 @@ def test_flight_animation_has_the_frames_asked_for():
     html = pictures.flight_animation("bezier", frames=3)
     assert frame_count(html) == 3
     assert not plt.get_fignums()
+
+
+# ---------------------------------------------------------------------------------------------
+# 3-D arrows that move in place
+# ---------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "start, vector, ratio",
+    [((0.0, 0.0, 0.0), (0.0, 0.0, 2.8), 0.12), ((1.0, -2.0, 0.5), (0.3, -1.2, 0.4), 0.2)],
+)
+def test_arrow_segments_are_the_shaft_and_a_head_of_four_lines_at_the_tip(start, vector, ratio):
+    s, v = np.array(start), np.array(vector)
+    segments = arrows3d.arrow_segments(s, v, ratio)
+    assert segments.shape == (5, 2, 3)
+    np.testing.assert_allclose(segments[0], [s, s + v], atol=1e-15)
+    heads = segments[1:, 1] - segments[1:, 0]
+    np.testing.assert_allclose(segments[1:, 0], np.broadcast_to(s + v, (4, 3)), atol=1e-15)
+    length, angle = np.linalg.norm(v), arrows3d.HEAD_ANGLE
+    np.testing.assert_allclose(np.linalg.norm(heads, axis=1), ratio * length / np.cos(angle))
+    back = -v / length
+    np.testing.assert_allclose(heads @ back / np.linalg.norm(heads, axis=1), np.cos(angle))
+    # the head's two planes through the shaft are perpendicular
+    across = [heads[0] - heads[1], heads[2] - heads[3]]
+    assert abs(across[0] @ across[1]) < 1e-12 and abs(across[0] @ v) < 1e-12
+    zero = arrows3d.arrow_segments(s, np.zeros(3))
+    np.testing.assert_allclose(zero, np.broadcast_to(s, (5, 2, 3)))
+
+
+def test_an_arrow_moves_in_place():
+    _, ax = viz.figure(3, 3, projection="3d")
+    arrow = arrows3d.arrow3d(ax, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), "k", label="x")
+    lines = arrow.lines
+    arrow.move((0.0, 1.0, 0.0), (0.0, 0.0, 2.0))
+    assert list(ax.collections) == [lines] and lines.get_label() == "x"
+    np.testing.assert_allclose(
+        lines._segments3d, arrows3d.arrow_segments((0, 1, 0), (0, 0, 2), 0.12)
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# Live explorers: one figure, updated in place, a 3-D view that turns with the mouse
+# ---------------------------------------------------------------------------------------------
+
+LIVE = {
+    "euler_explorer": pictures.euler_explorer,
+    "quaternion_explorer": pictures.quaternion_explorer,
+    "flight_explorer": lambda: pictures.flight_explorer("squad"),
+}
+
+
+@pytest.fixture
+def live(monkeypatch):
+    pytest.importorskip("ipympl")
+    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+    plt.close("all")
+    yield
+    plt.close("all")
+
+
+@pytest.mark.parametrize("name", LIVE)
+def test_live_3d_view_turned_with_the_mouse_stays_turned_when_a_control_moves(live, name):
+    panel = LIVE[name]()
+    fig = panel.figure
+    ax = next(a for a in fig.axes if a.name == "3d")
+    before = (ax.elev, ax.azim)
+    view = turn_view(fig, ax)
+    assert view != before, "a drag turns the view"
+    for control in panel.kwargs_widgets:
+        control.value = other_value(control)
+        assert panel.error is None, panel.error
+        assert ax in fig.axes and (ax.elev, ax.azim) == view, control.description
+
+
+@pytest.mark.parametrize("name", LIVE)
+def test_live_picture_after_each_control_is_the_one_built_fresh_for_those_values(live, name):
+    """In place or rebuilt, the picture is the same: nothing of an earlier value lingers."""
+    panel = LIVE[name]()
+    for control in panel.kwargs_widgets:
+        control.value = other_value(control)
+        live_picture = rendered(panel.figure)
+        np.testing.assert_array_equal(live_picture, fresh_picture(LIVE[name], panel.kwargs))
+
+
+def test_live_euler_explorer_turns_the_airplane_and_the_gimbal_axes(live):
+    panel = pictures.euler_explorer()
+    ax = panel.figure.axes[0]
+    body = ax.collections[0]
+    arrows = ax.collections[1:]
+    panel.controls["roll"].value, panel.controls["pitch"].value = 40.0, 90.0
+    expected = pictures.gimbal_axes([40.0, 90.0, 20.0])
+    for arrow, axis in zip(arrows, expected, strict=True):
+        np.testing.assert_allclose(arrow._segments3d[0], [-1.4 * axis, 1.4 * axis], atol=1e-12)
+    assert "GIMBAL LOCK" in ax.get_title()
+    panel.controls["pitch"].value = 45.0
+    assert "GIMBAL LOCK" not in ax.get_title() and ax.collections[0] is body
+
+
+def test_live_quaternion_explorer_shows_the_half_angle_components(live):
+    panel = pictures.quaternion_explorer()
+    bars = panel.figure.axes[1].patches
+    panel.controls["angle"].value = 360.0
+    panel.controls["azimuth"].value = 30.0
+    heights = [bar.get_height() for bar in panel.figure.axes[1].patches]
+    np.testing.assert_allclose(heights, [-1.0, 0.0, 0.0, 0.0], atol=1e-12)  # q = -1 at 360 deg
+    panel.controls["angle"].value, panel.controls["elevation"].value = 120.0, 0.0
+    half = np.radians(60.0)
+    expected = [np.cos(half), np.sin(half) * np.cos(np.radians(30)), np.sin(half) / 2, 0.0]
+    np.testing.assert_allclose([bar.get_height() for bar in bars], expected, atol=1e-12)
+    assert list(panel.figure.axes[1].patches) == list(bars), "the same bars, new heights"
+    guide = panel.figure.axes[0].lines[0]  # from the origin along the azimuth, in the floor
+    x, y, z = (np.asarray(c) for c in guide.get_data_3d())
+    np.testing.assert_allclose(np.arctan2(y[1:], x[1:]), np.radians(30.0), atol=1e-12)
+    np.testing.assert_allclose(z, 0.0, atol=1e-12)
