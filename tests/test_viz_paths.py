@@ -14,11 +14,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from _livetools import fresh_picture, pixels, turn_view
 from _viztools import (
     check_every_control_changes_the_picture,
     check_first_slider_redraws,
     check_panel,
     frame_count,
+    other_value,
 )
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
@@ -423,3 +425,121 @@ def test_kernel_smoothing_figure_draws_the_library_kernels_and_results():
         pictures.kernel_smoothing_figure([[0, 0], [1, 1]])
     with pytest.raises(ValueError, match="half_width"):
         pictures.kernel_smoothing_figure(half_width=0)
+
+
+# --------------------------------------------------------------------------------------------
+# Live explorers: one figure, updated in place, 3-D views that turn with the mouse
+# --------------------------------------------------------------------------------------------
+
+LIVE = {
+    "frame_explorer": lambda: pictures.frame_explorer(pictures.Helix(2.0, 0.5, 2)),
+    "flight_explorer": lambda: pictures.flight_explorer(samples=40),
+    "banking_explorer": pictures.banking_explorer,
+    "smoothing_explorer": pictures.smoothing_explorer,
+    "ride_explorer": lambda: pictures.ride_explorer(
+        coaster.Ride(coaster.closed_track(pictures.COASTER_POINTS), brake_length=40.0)
+    ),
+    "path_editor": pictures.path_editor,
+}
+TURNING = [name for name in LIVE if name != "smoothing_explorer"]
+
+
+@pytest.fixture
+def live(monkeypatch):
+    pytest.importorskip("ipympl")
+    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+    plt.close("all")
+    yield
+    plt.close("all")
+
+
+def _artists(fig):
+    return [(ax, [*ax.lines, *ax.collections, *ax.patches, *ax.texts, ax.title]) for ax in fig.axes]
+
+
+@pytest.mark.parametrize("name", LIVE)
+def test_live_explorer_keeps_every_axes_and_artist_when_a_control_moves(live, name):
+    panel = LIVE[name]()
+    fig = panel.figure
+    built = _artists(fig)
+    for control in panel.kwargs_widgets:
+        control.value = other_value(control)
+        assert panel.error is None, f"{control.description}: {panel.error}"
+        now = _artists(fig)
+        assert [ax for ax, _ in now] == [ax for ax, _ in built], control.description
+        for (_, before), (_, after) in zip(built, now, strict=True):
+            assert [id(a) for a in after] == [id(a) for a in before], control.description
+
+
+@pytest.mark.parametrize("name", TURNING)
+def test_live_3d_view_turned_with_the_mouse_stays_turned_when_a_control_moves(live, name):
+    panel = LIVE[name]()
+    fig = panel.figure
+    ax = next(a for a in fig.axes if a.name == "3d")
+    before = (ax.elev, ax.azim)
+    view = turn_view(fig, ax)
+    assert view != before, "a drag turns the view"
+    for control in panel.kwargs_widgets:
+        control.value = other_value(control)
+        assert panel.error is None, panel.error
+        assert ax in fig.axes and (ax.elev, ax.azim) == view, control.description
+
+
+@pytest.mark.parametrize("name", LIVE)
+def test_live_picture_after_each_control_is_the_one_built_fresh_for_those_values(live, name):
+    """In place or rebuilt, the picture is the same: nothing of an earlier value lingers."""
+    panel = LIVE[name]()
+    for control in panel.kwargs_widgets:
+        control.value = other_value(control)
+        live_picture = pixels(panel.figure)
+        np.testing.assert_array_equal(live_picture, fresh_picture(LIVE[name], panel.kwargs))
+
+
+@pytest.mark.parametrize("kind", ["frenet", "rmf"])
+def test_live_frame_explorer_moves_its_arrows_to_the_frame_at_the_point(live, kind):
+    helix = pictures.Helix(2.0, 0.5, 2)
+    panel = pictures.frame_explorer(helix, samples=101)
+    panel.controls["kind"].value = kind
+    panel.controls["position"].value = 0.5
+    u = np.linspace(*helix.domain, 101)
+    frame = (frames.frenet if kind == "frenet" else frames.rotation_minimizing)(helix, u)
+    p = helix(u)
+    size = np.max(np.ptp(p, axis=0))
+    ax = panel.figure.axes[0]
+    arrows = [c for c in ax.collections if isinstance(c, Line3DCollection)]
+    assert len(arrows) == 3
+    for arrow, v in zip(
+        arrows, (frame.tangent[50], frame.normal[50], frame.binormal[50]), strict=True
+    ):
+        np.testing.assert_allclose(
+            arrow._segments3d[0], [p[50], p[50] + 0.25 * size * v], atol=1e-12
+        )
+    flown = np.array(ax.lines[1].get_data_3d()).T
+    np.testing.assert_allclose(flown, p[:51])
+    assert "kappa = 0.471" in ax.get_title() and "tau = 0.118" in ax.get_title()
+
+
+def test_live_smoothing_explorer_draws_the_library_smoothing_inside_its_fixed_limits(live):
+    raw = pictures.noisy_path()
+    panel = pictures.smoothing_explorer(raw)
+    ax = panel.figure.axes[0]
+    limits = (ax.get_xlim(), ax.get_ylim())
+    passes = panel.controls["passes"]
+    for method in ("linear", "cubic"):
+        panel.controls["method"].value = method
+        for n in range(passes.min, passes.max + 1):
+            passes.value = n
+            smooth = frames.smooth_path(raw, method, n)
+            np.testing.assert_allclose(ax.lines[1].get_xydata(), smooth, atol=1e-12)
+            assert (ax.get_xlim(), ax.get_ylim()) == limits
+            for k, (lo, hi) in enumerate(limits):
+                assert lo < smooth[:, k].min() and smooth[:, k].max() < hi, (method, n)
+            assert ax.get_legend().get_texts()[1].get_text() == f"{n} passes"
+
+
+def test_live_ride_explorer_puts_the_cart_where_the_ride_is_at_that_time(live, ride):
+    panel = pictures.ride_explorer(ride)
+    panel.controls["t"].value = 30.0
+    s = float(ride.distance(30.0))
+    title = panel.figure.axes[0].get_title()
+    assert title.startswith(f"t = 30.0 s, s = {s:.0f} m") and f"v = {ride.speed(s):.1f}" in title
