@@ -960,7 +960,8 @@ def smoothing_explorer(points: ArrayLike | None = None):
             line.set_data(*smooth.T)
             label.set_text(f"{passes} passes")
             bend = np.abs(np.diff(smooth, 2, axis=0)).sum()
-            ax.set_title(f"{method} smoothing: total |second difference| {bend:.2f}", fontsize=10)
+            title = f"{method} smoothing: total |second difference| {bend:.2f}"
+            ax.set_title(title, fontsize=10, y=1.0)  # where it goes anyway, without measuring
 
         return update
 

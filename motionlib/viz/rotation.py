@@ -23,6 +23,7 @@ from typing import Any
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation
+from matplotlib.ticker import NullFormatter
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from numpy.typing import ArrayLike
 
@@ -220,6 +221,9 @@ def _space(
     ax.set_ylabel("y", labelpad=-10)
     ax.set_zlabel("z", labelpad=-10)
     ax.tick_params(labelsize=0, length=0)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        # Unseen labels, not merely tiny ones: nothing to lay out each time the figure is drawn.
+        axis.set_major_formatter(NullFormatter())
     ax.view_init(elev=22, azim=-58)
     if bare:
         ax.set_axis_off()
@@ -538,7 +542,8 @@ def quaternion_explorer():
             ax.set_title(f"{angle:.0f} deg about n", fontsize=10)
             for bar, component in zip(components, q.wxyz, strict=True):
                 bar.set_height(component)
-            bars.set_title(f"q = ({', '.join(f'{c:.2f}' for c in q.wxyz)})", fontsize=10)
+            text = f"q = ({', '.join(f'{c:.2f}' for c in q.wxyz)})"
+            bars.set_title(text, fontsize=10, y=1.0)  # where it goes anyway, without measuring
 
         return update
 
