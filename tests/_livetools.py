@@ -5,6 +5,7 @@ import os
 import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
+import pytest
 from matplotlib.backend_bases import MouseEvent
 
 
@@ -51,3 +52,19 @@ def fresh_picture(make, values):
             del os.environ["MOTIONLIB_VIZ"]
         else:
             os.environ["MOTIONLIB_VIZ"] = previous
+
+
+def live_session(monkeypatch):
+    """The body of a ``live`` fixture: ``MOTIONLIB_VIZ=live`` for one test, no figure left open,
+    and pyplot's backend as it was (importing ipympl, as a live explorer does, makes ipympl
+    pyplot's backend, whose ``show`` would close the figures of the static tests after it)."""
+    backend = matplotlib.get_backend()
+    pytest.importorskip("ipympl")
+    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+    plt.close("all")
+    try:
+        yield
+    finally:
+        plt.close("all")
+        if matplotlib.get_backend() != backend:
+            plt.switch_backend(backend)

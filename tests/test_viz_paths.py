@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from _livetools import fresh_picture, pixels, turn_view
+from _livetools import fresh_picture, live_session, pixels, turn_view
 from _viztools import (
     check_every_control_changes_the_picture,
     check_first_slider_redraws,
@@ -446,11 +446,7 @@ TURNING = [name for name in LIVE if name != "smoothing_explorer"]
 
 @pytest.fixture
 def live(monkeypatch):
-    pytest.importorskip("ipympl")
-    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
-    plt.close("all")
-    yield
-    plt.close("all")
+    yield from live_session(monkeypatch)
 
 
 def _artists(fig):

@@ -18,7 +18,7 @@ import ipywidgets as widgets
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from _livetools import fresh_picture, turn_view
+from _livetools import fresh_picture, live_session, turn_view
 from _viztools import frame_count, other_value
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from scipy.spatial.transform import Rotation
@@ -416,11 +416,7 @@ LIVE = {
 
 @pytest.fixture
 def live(monkeypatch):
-    pytest.importorskip("ipympl")
-    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
-    plt.close("all")
-    yield
-    plt.close("all")
+    yield from live_session(monkeypatch)
 
 
 @pytest.mark.parametrize("name", LIVE)
