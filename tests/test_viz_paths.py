@@ -7,6 +7,9 @@ bad input. The small pieces of mathematics that live here (the helix, the camera
 projection, the gliders' poses) are checked against closed forms and the frames module.
 """
 
+import json
+import re
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -539,3 +542,18 @@ def test_live_ride_explorer_puts_the_cart_where_the_ride_is_at_that_time(live, r
     s = float(ride.distance(30.0))
     title = panel.figure.axes[0].get_title()
     assert title.startswith(f"t = 30.0 s, s = {s:.0f} m") and f"v = {ride.speed(s):.1f}" in title
+
+
+def test_site_ride_explorer_precomputes_a_different_picture_for_each_step(monkeypatch, ride):
+    """On the static site the explorer's one figure is updated for each step and saved."""
+    from motionlib.viz import _precomputed
+
+    monkeypatch.setenv("MOTIONLIB_VIZ", "site")
+    plt.close("all")
+    panel = pictures.ride_explorer(ride)
+    assert isinstance(panel, _precomputed.Precomputed)
+    found = re.search(r'<script type="application/json">(.*?)</script>', panel.html, re.DOTALL)
+    data = json.loads(found.group(1).replace("<\\/", "</"))
+    assert len(data["pictures"]) == len(_precomputed.steps(panel.kwargs_widgets[0]))
+    assert len(set(data["pictures"])) == len(data["pictures"]), "each step changes the picture"
+    assert not plt.get_fignums()

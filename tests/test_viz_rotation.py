@@ -10,6 +10,9 @@ slerp speed) it is checked against a closed form or scipy's ``Rotation``. Bad in
 
 from __future__ import annotations
 
+import json
+import re
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -473,3 +476,19 @@ def test_live_quaternion_explorer_shows_the_half_angle_components(live):
     x, y, z = (np.asarray(c) for c in guide.get_data_3d())
     np.testing.assert_allclose(np.arctan2(y[1:], x[1:]), np.radians(30.0), atol=1e-12)
     np.testing.assert_allclose(z, 0.0, atol=1e-12)
+
+
+def test_site_flight_explorer_precomputes_a_different_picture_for_each_step(monkeypatch):
+    """On the static site the explorer's one figure is updated for each step and saved."""
+    from motionlib.viz import _precomputed
+
+    monkeypatch.setenv("MOTIONLIB_VIZ", "site")
+    plt.close("all")
+    panel = pictures.flight_explorer("squad")
+    assert isinstance(panel, _precomputed.Precomputed)
+    found = re.search(r'<script type="application/json">(.*?)</script>', panel.html, re.DOTALL)
+    data = json.loads(found.group(1).replace("<\\/", "</"))
+    counts = [len(_precomputed.steps(c)) for c in panel.kwargs_widgets]
+    assert len(data["pictures"]) == 1 + sum(n - 1 for n in counts)
+    assert len(set(data["pictures"])) == len(data["pictures"]), "each step changes the picture"
+    assert not plt.get_fignums()
