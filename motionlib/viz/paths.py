@@ -3,9 +3,9 @@
 Static figures return the :class:`matplotlib.figure.Figure` they draw; explorers are declared
 with :func:`motionlib.viz.explorer` (the figure is built once and its artists are updated in
 place when a control moves, so that a 3-D view turned with the mouse stays turned; the first
-slider always changes the picture) and return its panel; animations return JavaScript HTML from :func:`motionlib.viz.animation_html`.
-The frames come from :mod:`motionlib.frames` and the ride from :mod:`motionlib.coaster`; this
-module only draws them.
+slider always changes the picture) and return its panel; animations return JavaScript HTML
+from :func:`motionlib.viz.animation_html`. The frames come from :mod:`motionlib.frames` and
+the ride from :mod:`motionlib.coaster`; this module only draws them.
 
 3-D animations hide their axes (mplot3d spends most of its time on panes and ticks) and draw
 the path's shadow on the ground instead, so that depth stays readable.

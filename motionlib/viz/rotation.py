@@ -507,9 +507,8 @@ def quaternion_explorer():
 
     Left: the airplane turned by ``q`` and the axis; a dotted guide from the origin along the
     azimuth in the x-y plane, then up the elevation to the axis, shows how the two angles place
-    it. Right: the four components of ``q``. At
-    :math:`\\theta = 360°` the airplane is back where it started but :math:`q = -1`; only at
-    720 degrees is ``q`` back to 1.
+    it. Right: the four components of ``q``. At :math:`\\theta = 360°` the airplane is back
+    where it started but :math:`q = -1`; only at 720 degrees is ``q`` back to 1.
 
     Returns
     -------
