@@ -1,4 +1,7 @@
-"""Helpers for the tests of live explorers (``MOTIONLIB_VIZ=live``): the mouse, fresh builds."""
+"""Helpers for the tests of live explorers (``MOTIONLIB_VIZ=live``): the mouse, fresh builds.
+
+``pixels`` is :func:`_viztools.pixels`, here too so that a live test imports one module.
+"""
 
 import os
 
@@ -6,13 +9,8 @@ import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from _viztools import pixels
 from matplotlib.backend_bases import MouseEvent
-
-
-def pixels(fig):
-    """The rendered RGBA image of a figure."""
-    fig.canvas.draw()
-    return np.asarray(fig.canvas.buffer_rgba()).copy()
 
 
 def turn_view(fig, ax, by=(60.0, 25.0), steps: int = 4):
