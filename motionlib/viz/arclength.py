@@ -20,7 +20,8 @@ from numpy.typing import ArrayLike
 
 from .. import arclength, curves
 from .._validate import FloatArray, as_float_array, as_scalar, require_finite
-from ._common import COLORS, animation_html, explore, float_slider, int_slider
+from ._common import COLORS, animation_html, float_slider, int_slider
+from ._explorer import explorer
 
 #: The lecture's parametric cubic P(t) = a t^3 + b t^2 + c t + d (Lesson 1 ends with it):
 #: fast at the start (speed 8), slow at the end (speed 2).
@@ -290,6 +291,15 @@ def table_figure(
     return fig
 
 
+def _box(ax, points: FloatArray, margin: float = 0.08) -> None:
+    """Fixed limits a fraction ``margin`` of the points' extent around them (equal aspect)."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    pad = margin * float(np.max(hi - lo))
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal", adjustable="datalim")
+
+
 def table_explorer(curve: Any = None):
     """Build and use a table with sliders: ``entries`` (the table's size), ``u`` and ``s``.
 
@@ -299,12 +309,56 @@ def table_explorer(curve: Any = None):
     curve = _curve(curve)
     lo, hi = curve.domain
     _planar_points(curve, np.array([lo]))
+    accurate = arclength.ArcLength(curve, tol=1e-8)
+    fine = np.linspace(lo, hi, 400)
+    path = _planar_points(curve, fine)
+    normalized = accurate.arc_length(fine) / accurate.length
 
-    def draw(entries: int, u: float, s: float) -> None:
-        table_figure(curve, entries, u=u, s=s)
+    def setup(fig):
+        left, right = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.1, 1]})
+        left.plot(*path.T, color=COLORS["control"], lw=4, alpha=0.5, label="P(u)")
+        (chords,) = left.plot([], [], "o-", color=COLORS["curve"], ms=4, lw=1.2, label="chords")
+        _box(left, path)
+        _finish(left, "the curve and the table's chords")
+        left.set_xlabel("x")
+        left.set_ylabel("y")
+        right.plot(fine, normalized, color=COLORS["control"], lw=3, alpha=0.6)
+        right.lines[0].set_label("s(u) / L (accurate)")
+        (graph,) = right.plot([], [], "o-", color=COLORS["curve"], ms=4, lw=1.2, label="table G(u)")
+        (up,) = right.plot([], [], "--", color=COLORS["highlight"], lw=1.3)
+        (at_u,) = right.plot([], [], "o", color=COLORS["highlight"], label="G(u)")
+        (across,) = right.plot([], [], "--", color=COLORS["third"], lw=1.3)
+        (at_s,) = right.plot([], [], "s", color=COLORS["third"], label="u(s)")
+        right.set_xlim(lo, hi)
+        right.set_ylim(0, 1.02)
+        right.set_xlabel("u")
+        right.set_ylabel("distance / total distance")
+        _finish(right, "G(u)")
+        chords_label = left.get_legend().get_texts()[1]
+        u_label, s_label = right.get_legend().get_texts()[2:4]
+        fig.tight_layout()
 
-    return explore(
-        draw,
+        def update(entries: int, u: float, s: float) -> None:
+            table = arclength.ArcLengthTable(curve, entries, normalized=True)
+            chords.set_data(*_planar_points(curve, table.u).T)
+            chords_label.set_text(f"{entries} samples, chords")
+            graph.set_data(table.u, table.s)
+            value = table.arc_length(u)
+            up.set_data([u, u, 0], [0, value, value])
+            at_u.set_data([u], [value])
+            u_label.set_text(f"G({u:.2f}) = {value:.4f}")
+            found = table.parameter(s)
+            across.set_data([0, found, found], [s, s, 0])
+            at_s.set_data([found], [s])
+            s_label.set_text(f"u(s = {s:.2f}) = {found:.4f}")
+            error = (accurate.length - table.length) / accurate.length
+            right.set_title(f"G(u): the length is {100 * error:.3g}% short", fontsize=10)
+
+        return update
+
+    return explorer(
+        setup,
+        (9.0, 3.6),
         entries=int_slider(5, 2, 41, description="entries"),
         u=float_slider(lo + 0.73 * (hi - lo), lo, hi, 0.01 * (hi - lo), "u"),
         s=float_slider(0.75, 0.0, 1.0, 0.01, "s"),
@@ -537,12 +591,52 @@ def tolerance_explorer(curve: Any = None):
     """
     curve = cusp_cubic() if curve is None else _curve(curve)
     _planar_points(curve, np.array([curve.domain[0]]))
+    lo, hi = curve.domain
+    speed = lambda u: arclength.speed(curve, u)  # noqa: E731
+    exact = arclength.arc_length(curve, tol=1e-14)
+    fine = np.linspace(lo, hi, 801)
+    speeds = speed(fine)
+    top = float(speeds.max())
+    path = _planar_points(curve, fine)
 
-    def draw(exponent: float, depth: int) -> None:
-        adaptive_figure(curve, 10.0**exponent, depth)
+    def setup(fig):
+        left, right = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.5, 1]})
+        left.plot(fine, speeds, color=COLORS["second"], lw=2, label="|P'(u)|")
+        edges = left.vlines(
+            [lo, hi], 0, top, color=COLORS["curve"], lw=0.8, alpha=0.7, label="intervals"
+        )
+        left.set_xlabel("u")
+        left.set_xlim(lo - 0.02 * (hi - lo), hi + 0.02 * (hi - lo))
+        left.set_ylim(-0.02 * top, 1.05 * top)
+        _finish(left, "adaptive Gauss")
+        count = left.get_legend().get_texts()[1]
+        right.plot(*path.T, color=COLORS["control"], lw=3, alpha=0.6)
+        (dots,) = right.plot([], [], "o", color=COLORS["curve"], ms=4, label="interval edges")
+        _box(right, path)
+        _finish(right, "where the intervals fall on the path")
+        fig.tight_layout()
 
-    return explore(
-        draw,
+        def update(exponent: float, depth: int) -> None:
+            tol = 10.0**exponent
+            result = arclength.adaptive_gauss(speed, lo, hi, tol=tol, min_depth=depth)
+            at = result.intervals
+            edges.set_segments(
+                np.stack(
+                    [np.column_stack([at, 0 * at]), np.column_stack([at, 0 * at + top])], axis=1
+                )
+            )
+            count.set_text(f"{at.size - 1} intervals")
+            error = abs(result.value - exact) / exact
+            left.set_title(
+                f"tol {tol:.0e}: {result.evaluations} evaluations, error {error:.1e}", fontsize=10
+            )
+            dots.set_data(*_planar_points(curve, at).T)
+
+        return update
+
+    return explorer(
+        setup,
+        (9.5, 3.4),
         exponent=float_slider(-3.0, -12.0, -1.0, 1.0, "log10 tol"),
         depth=int_slider(0, 0, 4, description="min depth"),
     )
@@ -597,53 +691,50 @@ def inverse_explorer(curve: Any = None):
     s_fine = arc.arc_length(fine)
     path = _planar_points(curve, fine)
 
-    def draw(fraction: float, entries: int) -> None:
-        target = fraction * arc.length
-        guess = arclength.ArcLengthTable(curve, entries, normalized=True).parameter(fraction)
-        iterates = newton_iterates(arc, target, guess, steps=4)
-        answer = arc.parameter(target)
-        fig, (ax, right) = plt.subplots(
-            1, 2, figsize=(9, 3.6), gridspec_kw={"width_ratios": [1.2, 1]}
-        )
+    def setup(fig):
+        ax, right = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.2, 1]})
         ax.plot(fine, s_fine, color=COLORS["control"], lw=3, alpha=0.6, label="s(u)")
-        ax.axhline(target, color=COLORS["third"], lw=1, ls="--", label=f"s = {target:.3f}")
-        zigzag_u = np.repeat(iterates, 2)[1:]
-        zigzag_s = np.column_stack(
-            [arc.arc_length(iterates), np.full(iterates.size, target)]
-        ).ravel()[:-1]
-        ax.plot(zigzag_u, zigzag_s, "-", color=COLORS["second"], lw=1.2, label="Newton steps")
-        ax.plot(
-            iterates[0],
-            arc.arc_length(iterates[0]),
-            "s",
-            color=COLORS["curve"],
-            ms=8,
-            label=f"table guess u0 = {guess:.4f}",
-        )
-        ax.plot(answer, target, "*", color=COLORS["highlight"], ms=13, label=f"u = {answer:.6f}")
+        wanted = ax.axhline(0.0, color=COLORS["third"], lw=1, ls="--", label="s")
+        (steps,) = ax.plot([], [], "-", color=COLORS["second"], lw=1.2, label="Newton steps")
+        (first,) = ax.plot([], [], "s", color=COLORS["curve"], ms=8, label="table guess")
+        (root,) = ax.plot([], [], "*", color=COLORS["highlight"], ms=13, label="u")
         ax.set_xlabel("u")
         ax.set_xlim(lo, hi)
-        _finish(ax, f"{entries}-entry table, then Newton: |u0 - u| = {abs(guess - answer):.1e}")
+        ax.set_ylim(-0.04 * arc.length, 1.04 * arc.length)
+        _finish(ax, "table, then Newton")
+        texts = ax.get_legend().get_texts()  # s(u), s, Newton steps, guess, answer
         right.plot(*path.T, color=COLORS["control"], lw=3, alpha=0.6)
-        right.plot(
-            *_planar_points(curve, np.array([guess]))[0],
-            "s",
-            color=COLORS["curve"],
-            ms=8,
-            label="P(u0)",
-        )
-        right.plot(
-            *_planar_points(curve, np.array([answer]))[0],
-            "*",
-            color=COLORS["highlight"],
-            ms=13,
-            label="P(u(s))",
-        )
-        _finish(right, "on the path", equal=True)
+        (guess_at,) = right.plot([], [], "s", color=COLORS["curve"], ms=8, label="P(u0)")
+        (answer_at,) = right.plot([], [], "*", color=COLORS["highlight"], ms=13, label="P(u(s))")
+        _box(right, path)
+        _finish(right, "on the path")
         fig.tight_layout()
 
-    return explore(
-        draw,
+        def update(fraction: float, entries: int) -> None:
+            target = fraction * arc.length
+            guess = arclength.ArcLengthTable(curve, entries, normalized=True).parameter(fraction)
+            iterates = newton_iterates(arc, target, guess, steps=4)
+            answer = arc.parameter(target)
+            wanted.set_ydata([target, target])
+            texts[1].set_text(f"s = {target:.3f}")
+            heights = np.column_stack([arc.arc_length(iterates), np.full(iterates.size, target)])
+            steps.set_data(np.repeat(iterates, 2)[1:], heights.ravel()[:-1])
+            first.set_data([iterates[0]], [arc.arc_length(iterates[0])])
+            texts[3].set_text(f"table guess u0 = {guess:.4f}")
+            root.set_data([answer], [target])
+            texts[4].set_text(f"u = {answer:.6f}")
+            ax.set_title(
+                f"{entries}-entry table, then Newton: |u0 - u| = {abs(guess - answer):.1e}",
+                fontsize=10,
+            )
+            guess_at.set_data(*_planar_points(curve, np.array([guess])).T)
+            answer_at.set_data(*_planar_points(curve, np.array([answer])).T)
+
+        return update
+
+    return explorer(
+        setup,
+        (9.0, 3.6),
         fraction=float_slider(0.5, 0.0, 1.0, 0.01, "s / L"),
         entries=int_slider(2, 2, 41, description="entries"),
     )

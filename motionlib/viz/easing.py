@@ -34,7 +34,8 @@ from .._validate import (
 )
 from ..arclength import ArcLength
 from ..curves.base import is_curve
-from ._common import COLORS, animation_html, explore, float_slider
+from ._common import COLORS, animation_html, float_slider
+from ._explorer import explorer
 
 #: The path of the ease-in/ease-out animation: a planar Catmull-Rom curve.
 PATH_KEYS = np.array([[0.0, 0.0], [1.5, 1.6], [3.5, 1.2], [4.6, -0.4], [6.5, 0.2], [7.5, 1.8]])
@@ -191,27 +192,62 @@ def profile_figure(
         )
     marks = as_float_array(marks, "marks").ravel()
     require_finite(marks, "marks")
+    fig = plt.figure(figsize=_profile_size(panels))
+    _profile_artists(fig, eases, panels, marks, title, reference)
+    fig.tight_layout()
+    return fig
+
+
+def _profile_size(panels: Sequence[str]) -> tuple[float, float]:
+    return (3.4 * len(panels) + 0.6, 3.0)
+
+
+def _profile_artists(
+    fig,
+    eases: Mapping[str, Any],
+    panels: Sequence[str],
+    marks: ArrayLike,
+    title: str | None,
+    reference: bool,
+) -> Callable[..., None]:
+    """Draw :func:`profile_figure` into ``fig``; returns ``update(eases, marks, title)``, which
+    gives the same lines (one per ease, in order), marks and title new data."""
     t = np.linspace(0.0, 1.0, _SAMPLES)
-    rows = {name: profile(ease, t, f"eases[{name!r}]") for name, ease in eases.items()}
     constant = {"distance": t, "velocity": np.ones_like(t), "acceleration": np.zeros_like(t)}
-    fig, axes = plt.subplots(1, len(panels), figsize=(3.4 * len(panels) + 0.6, 3.0), squeeze=False)
-    axes = axes[0]
+    axes = fig.subplots(1, len(panels), squeeze=False)[0]
+    lines, verticals = [], []
     for ax, panel in zip(axes, panels, strict=True):
-        k = list(PANELS).index(panel)
-        for (name, values), color in zip(rows.items(), PALETTE * len(rows), strict=False):
-            ax.plot(t, values[k], color=color, lw=2, label=name)
+        lines.append(
+            [
+                ax.plot(t, t, color=color, lw=2, label=name)[0]
+                for name, color in zip(eases, PALETTE * len(eases), strict=False)
+            ]
+        )
         if reference:
             ax.plot(t, constant[panel], "--", color=COLORS["control"], lw=1, label="constant speed")
-        _marks(ax, marks)
+        verticals.append(
+            [ax.axvline(mark, color=COLORS["control"], ls=":", lw=1) for mark in marks]
+        )
         ax.set_xlabel("time t")
         ax.set_title(PANELS[panel], fontsize=10)
         ax.set_xlim(0, 1)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8, loc="upper left", framealpha=0.8)
-    if title:
-        fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    return fig
+    heading = fig.suptitle(title or "", fontsize=11) if title else None
+
+    def update(eases: Mapping[str, Any], marks: ArrayLike = (), title: str | None = None):
+        rows = [profile(ease, t, f"eases[{name!r}]") for name, ease in eases.items()]
+        for panel, row, shown in zip(panels, lines, verticals, strict=True):
+            k = list(PANELS).index(panel)
+            for line, values in zip(row, rows, strict=True):
+                line.set_ydata(values[k])
+            for line, mark in zip(shown, marks, strict=True):
+                line.set_xdata([mark, mark])
+        if heading is not None and title is not None:
+            heading.set_text(title)
+
+    update(eases, marks, title)
+    return update
 
 
 def _two_times_explorer(
@@ -224,36 +260,49 @@ def _two_times_explorer(
     """An explorer of an ease made by ``make(first, second)`` from two times, first <= second.
 
     Draws distance, velocity and acceleration with the two times marked and the constant speed
-    (``speed``: its name and how to get it from the ease) drawn on the velocity plot. Limits
-    stay fixed, so that every slider change shows. A first time above the second is drawn with
-    the second raised to it.
+    (``speed``: its name and how to get it from the ease) drawn on the velocity plot. The limits
+    of distance and velocity stay fixed, so that every slider change shows; the acceleration's
+    limits follow its values (they grow without bound as a ramp gets shorter). A first time
+    above the second is drawn with the second raised to it.
     """
     make(*values)  # bad defaults fail here, not in a slider callback
     speed_name, speed_of = speed
+    panels = ("distance", "velocity", "acceleration")
 
-    def draw(**times: float) -> None:
-        first = times[names[0]]
-        second = max(first, times[names[1]])
-        ease = make(first, second)
-        cruise = speed_of(ease)
-        fig = profile_figure(
-            {label: ease},
-            panels=("distance", "velocity", "acceleration"),
-            marks=(first, second),
-            title=f"{label}, {names[0]} = {first:.2f}, {names[1]} = {second:.2f}: "
-            f"{speed_name} = {cruise:.3f}",
-        )
-        distance, velocity = fig.axes[:2]
-        velocity.axhline(cruise, color=COLORS["highlight"], lw=1, ls="-.")
-        velocity.text(0.03, cruise + 0.05, f"{speed_name} = {cruise:.3f}", va="bottom", fontsize=8)
+    def setup(fig):
+        ease = make(*values)
+        redraw = _profile_artists(fig, {label: ease}, panels, values, " ", True)
+        distance, velocity, acceleration = fig.axes
+        cruise = velocity.axhline(0.0, color=COLORS["highlight"], lw=1, ls="-.")
+        note = velocity.text(0.03, 0.0, "", va="bottom", fontsize=8)
         velocity.set_ylim(-0.05, 2.3)
         distance.set_ylim(-0.05, 1.05)
+        fig.tight_layout()
+
+        def update(**times: float) -> None:
+            first = times[names[0]]
+            second = max(first, times[names[1]])
+            ease = make(first, second)
+            level = speed_of(ease)
+            redraw(
+                {label: ease},
+                (first, second),
+                f"{label}, {names[0]} = {first:.2f}, {names[1]} = {second:.2f}: "
+                f"{speed_name} = {level:.3f}",
+            )
+            cruise.set_ydata([level, level])
+            note.set_y(level + 0.05)
+            note.set_text(f"{speed_name} = {level:.3f}")
+            acceleration.relim()
+            acceleration.autoscale_view(scalex=False)
+
+        return update
 
     sliders = {
         name: float_slider(value, 0.0, 1.0, 0.05, name)
         for name, value in zip(names, values, strict=True)
     }
-    return explore(draw, **sliders)
+    return explorer(setup, _profile_size(panels), **sliders)
 
 
 def cubic_explorer(v0: float = 0.5, v1: float = 0.5):
@@ -263,27 +312,40 @@ def cubic_explorer(v0: float = 0.5, v1: float = 0.5):
 
     While ``v0`` and ``v1`` stay within ``[0, 3]`` the cubic never turns back and
     :class:`motionlib.easing.Cubic` accepts it; beyond that it may back up, and the picture then
-    draws the polynomial itself with "BACKS UP" in its title.
+    draws the polynomial itself with "BACKS UP" in its title. The velocity axis holds every
+    velocity the sliders can give (from -0.5 at ``v0 = v1 = 4`` to 4).
     """
+    sliders = {
+        "v0": float_slider(as_scalar(v0, "v0"), 0.0, 4.0, 0.1, "v0"),
+        "v1": float_slider(as_scalar(v1, "v1"), 0.0, 4.0, 0.1, "v1"),
+    }
 
-    def draw(v0: float, v1: float) -> None:
+    def cubic(v0: float, v1: float) -> tuple[Callable[[FloatArray], Any], str]:
         try:
-            ease: Callable[[FloatArray], Any] = easing.Cubic(v0, v1)
-            verdict = "monotonic"
+            return easing.Cubic(v0, v1), "monotonic"
         except ValueError:
 
             def ease(t):  # the polynomial itself, which backs up
                 return (v0 + v1 - 2) * t**3 + (3 - 2 * v0 - v1) * t**2 + v0 * t
 
-            verdict = "BACKS UP"
-        fig = profile_figure({"cubic": ease}, title=f"v0 = {v0:.1f}, v1 = {v1:.1f}: {verdict}")
-        fig.axes[0].set_ylim(-0.3, 1.3)
+            return ease, "BACKS UP"
 
-    return explore(
-        draw,
-        v0=float_slider(as_scalar(v0, "v0"), 0.0, 4.0, 0.1, "v0"),
-        v1=float_slider(as_scalar(v1, "v1"), 0.0, 4.0, 0.1, "v1"),
-    )
+    def setup(fig):
+        first, _ = cubic(sliders["v0"].value, sliders["v1"].value)
+        redraw = _profile_artists(fig, {"cubic": first}, ("distance", "velocity"), (), " ", True)
+        fig.axes[0].set_ylim(-0.3, 1.3)
+        # v(t) = 3 a t^2 + 2 b t + v0 lies between its end values v0, v1 (at most 4) and its
+        # turning value v0 - b^2 / (3 a), at least -0.5 on the sliders' square [0, 4]^2.
+        fig.axes[1].set_ylim(-0.75, 4.25)
+        fig.tight_layout()
+
+        def update(v0: float, v1: float) -> None:
+            ease, verdict = cubic(v0, v1)
+            redraw({"cubic": ease}, (), f"v0 = {v0:.1f}, v1 = {v1:.1f}: {verdict}")
+
+        return update
+
+    return explorer(setup, _profile_size(("distance", "velocity")), **sliders)
 
 
 def sinusoidal_pieces_explorer(k1: float = 0.2, k2: float = 0.7):
@@ -337,16 +399,28 @@ def ease_explorer(k1: float = 0.3, k2: float = 0.7, t1: float = 0.3, t2: float =
     """Every ease at once: distance-time and velocity-time plots, sliders ``k1, k2; t1, t2``.
 
     ``k1, k2`` set the sinusoidal pieces, ``t1, t2`` the parabolic ease; sine and cubic have
-    no parameters. A first value above the second is drawn with the second raised to it.
+    no parameters. A first value above the second is drawn with the second raised to it. The
+    velocity axis holds the fastest of them, the triangular parabolic ease (``v0 = 2``).
     """
     standard_eases(k1, k2, t1, t2)
+    panels = ("distance", "velocity")
 
-    def draw(k1: float, k2: float, t1: float, t2: float) -> None:
-        eases = standard_eases(k1, max(k1, k2), t1, max(t1, t2))
-        profile_figure(eases, reference=False, title="five distance-time functions")
+    def setup(fig):
+        redraw = _profile_artists(
+            fig, standard_eases(k1, k2, t1, t2), panels, (), "five distance-time functions", False
+        )
+        fig.axes[0].set_ylim(-0.05, 1.05)
+        fig.axes[1].set_ylim(-0.1, 2.15)
+        fig.tight_layout()
 
-    return explore(
-        draw,
+        def update(k1: float, k2: float, t1: float, t2: float) -> None:
+            redraw(standard_eases(k1, max(k1, k2), t1, max(t1, t2)))
+
+        return update
+
+    return explorer(
+        setup,
+        _profile_size(panels),
         k1=float_slider(k1, 0.0, 1.0, 0.05, "k1"),
         k2=float_slider(k2, 0.0, 1.0, 0.05, "k2"),
         t1=float_slider(t1, 0.0, 1.0, 0.05, "t1"),
@@ -548,26 +622,41 @@ def velocity_figure(times: ArrayLike | None = None, velocities: ArrayLike | None
         raise ValueError(
             f"times must run from 0 to 1 (normalized); got {ease.times[0]:g} to {ease.times[-1]:g}."
         )
+    fig = plt.figure(figsize=(8, 3.0))
+    _velocity_artists(fig)(ease)
+    fig.axes[0].set_ylim(0, max(3.2, 1.1 * float(np.max(ease.velocities))))
+    fig.tight_layout()
+    return fig
+
+
+def _velocity_artists(fig) -> Callable[[easing.FromVelocity], None]:
+    """The two axes of :func:`velocity_figure` in ``fig``; returns ``update(ease)``."""
     t = np.linspace(0.0, 1.0, _SAMPLES)
-    fig, (left, right) = plt.subplots(1, 2, figsize=(8, 3.0))
-    left.plot(ease.times, ease.velocities, "o--", color=COLORS["control"], label="drawn")
-    left.plot(t, ease.velocity(t), color=COLORS["curve"], lw=2, label="after normalizing")
-    left.set_title(f"velocity: every value times {ease.scale:.3f}", fontsize=10)
+    left, right = fig.subplots(1, 2)
+    (drawn,) = left.plot([], [], "o--", color=COLORS["control"], label="drawn")
+    (actual,) = left.plot(t, t, color=COLORS["curve"], lw=2, label="after normalizing")
     left.legend(fontsize=8, loc="upper left")
-    right.plot(t, ease(t), color=COLORS["curve"], lw=2)
-    right.plot([0.5], [ease(0.5)], "o", color=COLORS["highlight"], ms=7)
-    right.annotate(
-        f"s(0.5) = {ease(0.5):.3f}", (0.5, ease(0.5)), xytext=(8, -12), textcoords="offset points"
-    )
+    (distance,) = right.plot(t, t, color=COLORS["curve"], lw=2)
+    (half,) = right.plot([0.5], [0.5], "o", color=COLORS["highlight"], ms=7)
+    note = right.annotate("", (0.5, 0.5), xytext=(8, -12), textcoords="offset points")
     right.set_title("distance s(t)", fontsize=10)
     for ax in (left, right):
         ax.set_xlabel("time t")
         ax.set_xlim(0, 1)
         ax.grid(alpha=0.3)
-    left.set_ylim(0, max(3.2, 1.1 * float(np.max(ease.velocities))))
     right.set_ylim(0, 1.05)
-    fig.tight_layout()
-    return fig
+
+    def update(ease: easing.FromVelocity) -> None:
+        drawn.set_data(ease.times, ease.velocities)
+        actual.set_ydata(ease.velocity(t))
+        left.set_title(f"velocity: every value times {ease.scale:.3f}", fontsize=10)
+        distance.set_ydata(ease(t))
+        s_half = float(ease(0.5))
+        half.set_ydata([s_half])
+        note.xy = (0.5, s_half)
+        note.set_text(f"s(0.5) = {s_half:.3f}")
+
+    return update
 
 
 def velocity_explorer(late: float = 2.0):
@@ -575,16 +664,23 @@ def velocity_explorer(late: float = 2.0):
 
     Raising the late speed makes the object *slower* early on: normalizing to a distance of 1
     scales the whole curve down, so ``s(0.5)`` falls even though nothing before ``t = 0.5``
-    was touched.
+    was touched. The velocity axis holds the highest key the slider gives (4).
     """
     late = as_scalar(late, "late", 0.0, 4.0)
 
-    def draw(late: float) -> None:
+    def ease(late: float) -> easing.FromVelocity:
         keys = VELOCITY_KEYS.copy()
         keys[3] = late
-        velocity_figure(VELOCITY_TIMES, keys)
+        return easing.FromVelocity(VELOCITY_TIMES, keys)
 
-    return explore(draw, late=float_slider(late, 0.0, 4.0, 0.1, "v(0.8)"))
+    def setup(fig):
+        redraw = _velocity_artists(fig)
+        redraw(ease(late))
+        fig.axes[0].set_ylim(0, 1.1 * 4.0)
+        fig.tight_layout()
+        return lambda late: redraw(ease(late))
+
+    return explorer(setup, (8.0, 3.0), late=float_slider(late, 0.0, 4.0, 0.1, "v(0.8)"))
 
 
 # --------------------------------------------------------------------------------------------
@@ -652,45 +748,68 @@ def position_time_figure(points: ArrayLike | None = None, frames: ArrayLike | No
     Figure with 2 axes.
     """
     path, arc, fit = position_time_fit(points, frames)
+    fig = plt.figure(figsize=(9, 3.4))
+    _position_time_artists(fig, path, arc, fit)
+    fig.tight_layout()
+    return fig
+
+
+def _position_time_artists(fig, path: Any, arc: ArcLength, fit: easing.DistanceTime):
+    """The two axes of :func:`position_time_figure` in ``fig`` for the keys of ``fit``.
+
+    Returns ``update(fit)``, which redraws them for a fit with new frames (same distances).
+    """
     keys = np.atleast_2d(path(np.arange(len(fit.times), dtype=float)))
-    every = np.arange(fit.times[0], fit.times[-1] + 0.5, 2.0)
-    every = every[every <= fit.times[-1]]
-    where = np.atleast_2d(path(arc.parameter(fit.position(every))))
-    fig, (left, right) = plt.subplots(
-        1, 2, figsize=(9, 3.4), gridspec_kw={"width_ratios": [1.2, 1]}
-    )
+    left, right = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.2, 1]})
     samples = np.atleast_2d(path(np.linspace(*path.domain, 400)))
     left.plot(*samples.T, color=COLORS["control"], lw=1.5)
-    left.plot(*where.T, "o", color=COLORS["curve"], ms=4, label="every 2nd frame")
+    (where,) = left.plot([], [], "o", color=COLORS["curve"], ms=4, label="every 2nd frame")
     left.plot(*keys.T, "o", color=COLORS["keys"], ms=8, zorder=4)
-    for i, (point, frame) in enumerate(zip(keys, fit.times, strict=True)):
-        offset = (-44, 4) if i % 2 else (6, -12)  # alternate sides: neighbours may be close
-        name = chr(ord("A") + i) if i < 26 else str(i)
-        left.annotate(f"{name} ({frame:g})", point, xytext=offset, textcoords="offset points")
+    names = [chr(ord("A") + i) if i < 26 else str(i) for i in range(len(keys))]
+    notes = [
+        # alternate sides: neighbours may be close
+        left.annotate("", point, xytext=(-44, 4) if i % 2 else (6, -12), textcoords="offset points")
+        for i, point in enumerate(keys)
+    ]
+    left.update_datalim(samples)
+    left.autoscale_view()
     left.set_aspect("equal", adjustable="datalim")
     left.set_title("path: key (frame)", fontsize=10)
     left.legend(fontsize=8, loc="lower right")
-    T = np.linspace(fit.times[0], fit.times[-1], _SAMPLES)
-    naive = naive_fit(fit.times, fit.distances)
-    right.plot(T, naive(T)[:, 0], "--", color=COLORS["second"], lw=1.5, label="Catmull-Rom in time")
-    right.plot(T, fit.position(T), color=COLORS["curve"], lw=2, label="monotone fit")
-    right.plot(fit.times, fit.distances, "o", color=COLORS["keys"], ms=7, zorder=4)
+    (naive,) = right.plot([], [], "--", color=COLORS["second"], lw=1.5, label="Catmull-Rom in time")
+    (monotone,) = right.plot([], [], color=COLORS["curve"], lw=2, label="monotone fit")
+    (dots,) = right.plot([], [], "o", color=COLORS["keys"], ms=7, zorder=4)
     right.set_xlabel("frame")
     right.set_ylabel("distance along the path")
     right.set_title("distance-time", fontsize=10)
     right.legend(fontsize=8, loc="lower right")
     right.grid(alpha=0.3)
-    fig.tight_layout()
-    return fig
+
+    def update(fit: easing.DistanceTime) -> None:
+        every = np.arange(fit.times[0], fit.times[-1] + 0.5, 2.0)
+        every = every[every <= fit.times[-1]]
+        where.set_data(*np.atleast_2d(path(arc.parameter(fit.position(every)))).T)
+        for note, name, frame in zip(notes, names, fit.times, strict=True):
+            note.set_text(f"{name} ({frame:g})")
+        T = np.linspace(fit.times[0], fit.times[-1], _SAMPLES)
+        naive.set_data(T, naive_fit(fit.times, fit.distances)(T)[:, 0])
+        monotone.set_data(T, fit.position(T))
+        dots.set_data(fit.times, fit.distances)
+
+    update(fit)
+    right.relim()
+    right.autoscale_view()
+    return update
 
 
 def position_time_explorer(points: ArrayLike | None = None, frames: ArrayLike | None = None):
     """:func:`position_time_figure` with a slider for the frame of the third key (C).
 
     The slider runs between the frames of its neighbours (one frame inside each), so that the
-    frames stay increasing; there must be at least four keys.
+    frames stay increasing; there must be at least four keys. The distance axis holds the
+    naive fit at every frame the slider gives.
     """
-    _, _, fit = position_time_fit(points, frames)
+    path, arc, fit = position_time_fit(points, frames)
     base = fit.times.copy()
     if base.size < 4:
         raise ValueError(f"points must hold at least 4 keys (A to D); got {base.size}.")
@@ -700,12 +819,24 @@ def position_time_explorer(points: ArrayLike | None = None, frames: ArrayLike | 
             f"frames of B and D ({base[1]:g} and {base[3]:g}) must be at least 2 apart to move C."
         )
 
-    def draw(frame: float) -> None:
-        moved = base.copy()
-        moved[2] = frame
-        position_time_figure(points, moved)
+    def moved(frame: float) -> easing.DistanceTime:
+        times = base.copy()
+        times[2] = frame
+        return easing.DistanceTime(times, fit.distances)
 
-    return explore(draw, frame=float_slider(base[2], low, high, 1.0, "frame of C"))
+    def setup(fig):
+        redraw = _position_time_artists(fig, path, arc, fit)
+        T = np.linspace(base[0], base[-1], _SAMPLES)
+        reach = [fit.distances.min(), fit.distances.max()]
+        for frame in np.arange(low, high + 0.5, 1.0):
+            values = naive_fit(moved(frame).times, fit.distances)(T)[:, 0]
+            reach += [values.min(), values.max()]
+        pad = 0.05 * (max(reach) - min(reach))
+        fig.axes[1].set_ylim(min(reach) - pad, max(reach) + pad)
+        fig.tight_layout()
+        return lambda frame: redraw(moved(frame))
+
+    return explorer(setup, (9.0, 3.4), frame=float_slider(base[2], low, high, 1.0, "frame of C"))
 
 
 # --------------------------------------------------------------------------------------------

@@ -666,25 +666,63 @@ def hermite_explorer(start: ArrayLike = (0.0, 0.0), end: ArrayLike = (4.0, 0.0))
 def de_casteljau_explorer(control_points: ArrayLike | None = None) -> interactive:
     """De Casteljau's construction with sliders: ``u``, and one control point moved by dx, dy.
 
-    The control point that ``dx`` and ``dy`` move is circled.
+    The control point that ``dx`` and ``dy`` move is circled. In a live kernel the control
+    points can be dragged; the point picked up becomes the one the sliders move.
     """
     points = _planar(control_points, BEZIER_POINTS, "control_points")
     base = points.copy()  # the mouse moves these (in a live kernel); dx, dy move one further
+    sliders = {
+        "u": float_slider(0.3, 0.0, 1.0, 0.01, "u"),
+        "point": int_slider(1, 0, len(points) - 1, description="point"),
+        "dx": float_slider(0.0, -2.0, 2.0, 0.1, "dx"),
+        "dy": float_slider(0.0, -2.0, 2.0, 0.1, "dy"),
+    }
 
-    def draw(u: float, point: int, dx: float, dy: float) -> None:
-        moved = base.copy()
-        moved[point] += (dx, dy)
-        fig = de_casteljau_figure(moved, u, around=points)
-        fig.axes[0].plot(*moved[point], "o", mfc="none", mec=COLORS["highlight"], ms=13, mew=2)
+    def pick(i: int) -> None:
+        # As in curve_explorer: the offsets stay with the point they moved; the picked point
+        # becomes the sliders' point.
+        base[sliders["point"].value] += (sliders["dx"].value, sliders["dy"].value)
+        sliders["dx"].value = sliders["dy"].value = 0.0
+        sliders["point"].value = i
 
-    return explore(
-        draw,
-        drag_points=[base],
-        u=float_slider(0.3, 0.0, 1.0, 0.01, "u"),
-        point=int_slider(1, 0, len(points) - 1, description="point"),
-        dx=float_slider(0.0, -2.0, 2.0, 0.1, "dx"),
-        dy=float_slider(0.0, -2.0, 2.0, 0.1, "dy"),
-    )
+    def setup(fig):
+        ax = fig.add_subplot()
+        curve = _draw(ax, curves.Bezier(points), label="Bezier curve")
+        polygon = plot_polygon(ax, points, label="control polygon")[0]
+        levels = curves.de_casteljau(points, 0.3)
+        cmap = plt.get_cmap("plasma")
+        inner = [
+            ax.plot(
+                *level.T,
+                "o-",
+                color=cmap(0.2 + 0.55 * (r - 1) / max(len(levels) - 3, 1)),
+                lw=1.2,
+                ms=5,
+                label=f"level {r}",
+            )[0]
+            for r, level in enumerate(levels[1:-1], start=1)
+        ]
+        (dot,) = ax.plot(*levels[-1].T, "o", color=COLORS["highlight"], ms=9, zorder=5, label="P")
+        _finish(ax, "de Casteljau", around=points, margin=2.0)
+        label = ax.get_legend().get_texts()[-1]
+        (circle,) = ax.plot(*points[:1].T, "o", mfc="none", mec=COLORS["highlight"], ms=13, mew=2)
+
+        def update(u: float, point: int, dx: float, dy: float) -> None:
+            moved = base.copy()
+            moved[point] += (dx, dy)
+            levels = curves.de_casteljau(moved, u)
+            curve.set_data(*_samples(curves.Bezier(moved))[1].T)
+            polygon.set_data(*moved.T)
+            for line, level in zip(inner, levels[1:-1], strict=True):
+                line.set_data(*level.T)
+            dot.set_data(*levels[-1].T)
+            circle.set_data(*moved[point : point + 1].T)
+            label.set_text(f"P({u:.2f})")
+            ax.set_title(f"de Casteljau at u = {u:.2f}")
+
+        return update, [Draggable(base, ax, pick)]
+
+    return explorer(setup, (5.5, 4.0), **sliders)
 
 
 def catmull_rom_explorer(points: ArrayLike | None = None) -> interactive:
@@ -835,29 +873,46 @@ def blended_parabolas_explorer(points: ArrayLike | None = None) -> interactive:
     """
     points = _planar(points, KEYS, "points", min_count=4)
     frame = points.copy()  # the axes' box; the mouse moves ``points`` (in a live kernel)
+    r_range, q_range, ss = np.linspace(-1, 1, 100), np.linspace(0, 2, 100), np.linspace(0, 1, 100)
 
-    def draw(s: float, segment: int) -> None:
-        whole = curves.BlendedParabolas(points)
-        R, Q = parabolas(points, segment)
-        _, ax = figure(6.5, 3.8)
-        _draw(ax, whole, color=COLORS["control"], lw=1.2, label="blended curve")
-        ax.plot(*R(np.linspace(-1, 1, 100)).T, color=COLORS["second"], lw=1.5, label="R")
-        ax.plot(*Q(np.linspace(0, 2, 100)).T, color=COLORS["third"], lw=1.5, label="Q")
-        ss = np.linspace(0, 1, 100)
-        blend = (1 - ss[:, None]) * R(ss) + ss[:, None] * Q(ss)
-        ax.plot(*blend.T, color=COLORS["curve"], lw=3, label=f"segment {segment}")
-        r, q = R(np.array([s]))[0], Q(np.array([s]))[0]
-        c = (1 - s) * r + s * q
-        ax.plot(*np.array([r, q]).T, ":", color=COLORS["keys"], lw=1)
-        ax.plot(*r, "s", color=COLORS["second"], ms=7)
-        ax.plot(*q, "s", color=COLORS["third"], ms=7)
-        ax.plot(*c, "o", color=COLORS["highlight"], ms=9, zorder=5, label=f"C({s:.2f})")
-        _keys(ax, points)
+    def setup(fig):
+        ax = fig.add_subplot()
+        whole = _draw(
+            ax, curves.BlendedParabolas(points), color=COLORS["control"], lw=1.2, label="blended"
+        )
+        whole.set_label("blended curve")
+        (r_line,) = ax.plot([], [], color=COLORS["second"], lw=1.5, label="R")
+        (q_line,) = ax.plot([], [], color=COLORS["third"], lw=1.5, label="Q")
+        (blend,) = ax.plot([], [], color=COLORS["curve"], lw=3, label="segment")
+        (chord,) = ax.plot([], [], ":", color=COLORS["keys"], lw=1)
+        (r_dot,) = ax.plot([], [], "s", color=COLORS["second"], ms=7)
+        (q_dot,) = ax.plot([], [], "s", color=COLORS["third"], ms=7)
+        (c_dot,) = ax.plot([], [], "o", color=COLORS["highlight"], ms=9, zorder=5, label="C")
+        dots = _keys(ax, points)
         _finish(ax, "blended parabolas", around=frame)
+        texts = ax.get_legend().get_texts()  # blended curve, R, Q, segment, C, keys
 
-    return explore(
-        draw,
-        drag_points=[points],
+        def update(s: float, segment: int) -> None:
+            R, Q = parabolas(points, segment)
+            whole.set_data(*_samples(curves.BlendedParabolas(points))[1].T)
+            r_line.set_data(*R(r_range).T)
+            q_line.set_data(*Q(q_range).T)
+            blend.set_data(*((1 - ss[:, None]) * R(ss) + ss[:, None] * Q(ss)).T)
+            r, q = R(np.array([s]))[0], Q(np.array([s]))[0]
+            chord.set_data(*np.array([r, q]).T)
+            r_dot.set_data([r[0]], [r[1]])
+            q_dot.set_data([q[0]], [q[1]])
+            c = (1 - s) * r + s * q
+            c_dot.set_data([c[0]], [c[1]])
+            dots.set_data(*points.T)
+            texts[3].set_text(f"segment {segment}")
+            texts[4].set_text(f"C({s:.2f})")
+
+        return update, [Draggable(points, ax)]
+
+    return explorer(
+        setup,
+        (6.5, 3.8),
         s=float_slider(0.5, 0.0, 1.0, 0.02, "s"),
         segment=int_slider(1, 1, len(points) - 3, description="segment"),
     )
@@ -893,27 +948,51 @@ def bspline_explorer(control_points: ArrayLike | None = None) -> interactive:
 
     Moving the knot (the interior knot nearest 1/2) reshapes the basis functions around it and
     with them the part of the curve they blend. The knots are marked on the curve as the points
-    :math:`C(t_j)` where the polynomial pieces join.
+    :math:`C(t_j)` where the polynomial pieces join. In a live kernel the control points can be
+    dragged.
     """
     points = _planar(control_points, ZIGZAG[:7], "control_points", min_count=5)
+    frame = points.copy()  # the top axes' box stays put while the mouse moves ``points``
+    control = points.copy()  # the mouse moves these
 
-    def draw(knot: float, degree: int) -> None:
-        t = _knots_with(len(points), degree, knot)
-        spline = curves.BSpline(points, degree=degree, knots=t)
-        fig, (top, bottom) = plt.subplots(
-            2, 1, figsize=(6.5, 5.5), gridspec_kw={"height_ratios": [3, 2]}
+    def setup(fig):
+        top, bottom = fig.subplots(2, 1, gridspec_kw={"height_ratios": [3, 2]})
+        t = _knots_with(len(points), 3, 0.5)
+        spline = curves.BSpline(points, degree=3, knots=t)
+        polygon = plot_polygon(top, points)[0]
+        curve = _draw(top, spline, label="degree 3")
+        (marks,) = top.plot(
+            *spline(np.unique(t)).T, "D", color=COLORS["highlight"], ms=5, label="C(knots)"
         )
-        plot_polygon(top, points)
-        _draw(top, spline, label=f"degree {degree}")
-        top.plot(*spline(np.unique(t)).T, "D", color=COLORS["highlight"], ms=5, label="C(knots)")
-        _finish(top, "B-spline", equal=False)
-        basis_functions_figure(t, degree, ax=bottom)
-        bottom.set_title("knots " + ", ".join(f"{x:.2g}" for x in t), fontsize=8)
-        fig.tight_layout()
+        _finish(top, "B-spline", equal=False, around=frame, margin=0.4)
+        degree_label = top.get_legend().get_texts()[1]
+        basis_functions_figure(t, 3, ax=bottom)  # lays the figure out once
+        *basis, total, ticks = bottom.lines
+        names = bottom.get_legend().get_texts()[: len(basis)]
 
-    return explore(
-        draw,
-        drag_points=[points],
+        def update(knot: float, degree: int) -> None:
+            t = _knots_with(len(points), degree, knot)
+            spline = curves.BSpline(control, degree=degree, knots=t)
+            polygon.set_data(*control.T)
+            curve.set_data(*_samples(spline)[1].T)
+            marks.set_data(*np.atleast_2d(spline(np.unique(t))).T)
+            degree_label.set_text(f"degree {degree}")
+            lo, hi = float(t[degree]), float(t[t.size - degree - 1])
+            u = np.linspace(lo, hi, 400)
+            values = curves.bspline_basis(t, degree, u)
+            for i, (line, name) in enumerate(zip(basis, names, strict=True)):
+                line.set_data(u, values[:, i])
+                name.set_text(f"$N_{{{i},{degree}}}$")
+            total.set_data(u, values.sum(axis=1))
+            inside = t[(t >= lo) & (t <= hi)]
+            ticks.set_data(inside, np.zeros_like(inside))
+            bottom.set_title("knots " + ", ".join(f"{x:.2g}" for x in t), fontsize=8)
+
+        return update, [Draggable(control, top)]
+
+    return explorer(
+        setup,
+        (6.5, 5.5),
         knot=float_slider(0.5, 0.05, 0.95, 0.01, "knot"),
         degree=int_slider(3, 1, 4, description="degree"),
     )
