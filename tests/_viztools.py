@@ -77,3 +77,34 @@ def check_first_slider_redraws(panel, one_step=False):
         assert (
             after.shape != before.shape or np.count_nonzero(np.any(after != before, axis=2)) > 200
         )
+
+
+def check_live_matches_static(make, monkeypatch):
+    """Live, after each step of a run of slider changes (every control to a nearby value, to
+    its maximum, to its minimum, then every one back), the one figure updated in place draws
+    exactly the picture the static path draws afresh (a new figure, one update) for the same
+    values: no earlier value leaves a trace (stale limits, labels or marks)."""
+    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+    plt.close("all")
+    panel = make()
+    fig = panel.figure
+    steps = [(c, v) for c in panel.kwargs_widgets for v in (other_value(c), c.max, c.min)]
+    steps += [(c, c.value) for c in panel.kwargs_widgets]
+    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)  # keep the static figure
+    for control, value in steps:
+        monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+        control.value = value
+        assert panel.error is None, f"{control.description}: {panel.error}"
+        live = pixels(fig)
+        monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+        static = make()
+        plt.close("all")
+        static.f(**panel.kwargs)
+        fresh = plt.gcf()
+        fresh.set_dpi(fig.dpi)
+        after = pixels(fresh)
+        plt.close(fresh)
+        assert after.shape == live.shape, control.description
+        differing = np.count_nonzero(np.any(after != live, axis=2))
+        assert differing == 0, f"{control.description} = {value}: {differing} pixels differ"
+    plt.close("all")

@@ -20,6 +20,7 @@ import pytest
 from _viztools import (
     check_every_control_changes_the_picture,
     check_first_slider_redraws,
+    check_live_matches_static,
     check_panel,
 )
 from hypothesis import given, settings
@@ -408,6 +409,12 @@ EXPLORERS = {
 def test_explorer_is_an_interactive_panel_with_its_sliders(name):
     make, descriptions = EXPLORERS[name]
     check_panel(make(), descriptions)
+
+
+@pytest.mark.parametrize("name", EXPLORERS)
+def test_live_explorer_updated_in_place_draws_what_a_fresh_static_figure_draws(name, monkeypatch):
+    pytest.importorskip("ipympl")
+    check_live_matches_static(EXPLORERS[name][0], monkeypatch)
 
 
 @pytest.mark.parametrize("name", EXPLORERS)

@@ -291,12 +291,11 @@ def table_figure(
     return fig
 
 
-def _box(ax, points: FloatArray, margin: float = 0.08) -> None:
-    """Fixed limits a fraction ``margin`` of the points' extent around them (equal aspect)."""
-    lo, hi = points.min(axis=0), points.max(axis=0)
-    pad = margin * float(np.max(hi - lo))
-    ax.set_xlim(lo[0] - pad, hi[0] + pad)
-    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+def _path_box(ax, path: FloatArray) -> None:
+    """Equal aspect around a path drawn in ``ax``: its limits come from the path's line alone
+    (later ``set_data`` calls leave them), so that they stay put while sliders move the marks."""
+    ax.update_datalim(path)
+    ax.autoscale_view()
     ax.set_aspect("equal", adjustable="datalim")
 
 
@@ -318,7 +317,7 @@ def table_explorer(curve: Any = None):
         left, right = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.1, 1]})
         left.plot(*path.T, color=COLORS["control"], lw=4, alpha=0.5, label="P(u)")
         (chords,) = left.plot([], [], "o-", color=COLORS["curve"], ms=4, lw=1.2, label="chords")
-        _box(left, path)
+        _path_box(left, path)
         _finish(left, "the curve and the table's chords")
         left.set_xlabel("x")
         left.set_ylabel("y")
@@ -612,7 +611,7 @@ def tolerance_explorer(curve: Any = None):
         count = left.get_legend().get_texts()[1]
         right.plot(*path.T, color=COLORS["control"], lw=3, alpha=0.6)
         (dots,) = right.plot([], [], "o", color=COLORS["curve"], ms=4, label="interval edges")
-        _box(right, path)
+        _path_box(right, path)
         _finish(right, "where the intervals fall on the path")
         fig.tight_layout()
 
@@ -706,7 +705,7 @@ def inverse_explorer(curve: Any = None):
         right.plot(*path.T, color=COLORS["control"], lw=3, alpha=0.6)
         (guess_at,) = right.plot([], [], "s", color=COLORS["curve"], ms=8, label="P(u0)")
         (answer_at,) = right.plot([], [], "*", color=COLORS["highlight"], ms=13, label="P(u(s))")
-        _box(right, path)
+        _path_box(right, path)
         _finish(right, "on the path")
         fig.tight_layout()
 

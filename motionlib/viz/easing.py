@@ -312,8 +312,8 @@ def cubic_explorer(v0: float = 0.5, v1: float = 0.5):
 
     While ``v0`` and ``v1`` stay within ``[0, 3]`` the cubic never turns back and
     :class:`motionlib.easing.Cubic` accepts it; beyond that it may back up, and the picture then
-    draws the polynomial itself with "BACKS UP" in its title. The velocity axis holds every
-    velocity the sliders can give (from -0.5 at ``v0 = v1 = 4`` to 4).
+    draws the polynomial itself with "BACKS UP" in its title. The velocity axis shows -0.1 to
+    2.1 (every velocity while ``v0, v1 <= 2``) and grows only for a velocity outside that.
     """
     sliders = {
         "v0": float_slider(as_scalar(v0, "v0"), 0.0, 4.0, 0.1, "v0"),
@@ -333,15 +333,18 @@ def cubic_explorer(v0: float = 0.5, v1: float = 0.5):
     def setup(fig):
         first, _ = cubic(sliders["v0"].value, sliders["v1"].value)
         redraw = _profile_artists(fig, {"cubic": first}, ("distance", "velocity"), (), " ", True)
-        fig.axes[0].set_ylim(-0.3, 1.3)
-        # v(t) = 3 a t^2 + 2 b t + v0 lies between its end values v0, v1 (at most 4) and its
-        # turning value v0 - b^2 / (3 a), at least -0.5 on the sliders' square [0, 4]^2.
-        fig.axes[1].set_ylim(-0.75, 4.25)
+        distance, velocity = fig.axes
+        distance.set_ylim(-0.3, 1.3)
+        velocity.set_ylim(-0.1, 2.1)
         fig.tight_layout()
 
         def update(v0: float, v1: float) -> None:
             ease, verdict = cubic(v0, v1)
             redraw({"cubic": ease}, (), f"v0 = {v0:.1f}, v1 = {v1:.1f}: {verdict}")
+            values = velocity.lines[0].get_ydata()
+            low, high = min(-0.1, values.min() - 0.1), max(2.1, values.max() + 0.1)
+            if (low, high) != velocity.get_ylim():
+                velocity.set_ylim(low, high)  # only a velocity outside -0.1 .. 2.1 moves it
 
         return update
 

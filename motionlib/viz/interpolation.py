@@ -964,9 +964,10 @@ def bspline_explorer(control_points: ArrayLike | None = None) -> interactive:
         (marks,) = top.plot(
             *spline(np.unique(t)).T, "D", color=COLORS["highlight"], ms=5, label="C(knots)"
         )
-        _finish(top, "B-spline", equal=False, around=frame, margin=0.4)
+        _finish(top, "B-spline", equal=False, around=frame, margin=0.3)
         degree_label = top.get_legend().get_texts()[1]
-        basis_functions_figure(t, 3, ax=bottom)  # lays the figure out once
+        bottom.set_title("knots " + ", ".join(f"{x:.2g}" for x in t), fontsize=8)
+        basis_functions_figure(t, 3, ax=bottom)  # lays the figure out once, with the title
         *basis, total, ticks = bottom.lines
         names = bottom.get_legend().get_texts()[: len(basis)]
 
