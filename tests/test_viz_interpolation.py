@@ -402,6 +402,38 @@ def test_explorers_reject_bad_input_before_showing_anything(call, match):
         call()
 
 
+def test_live_de_casteljau_drag_picks_the_point_and_keeps_the_slider_offset(monkeypatch):
+    pytest.importorskip("ipympl")
+    from math import comb
+
+    from matplotlib.backend_bases import MouseEvent
+
+    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+    panel = pictures.de_casteljau_explorer()
+    panel.controls["point"].value = 1
+    panel.controls["dx"].value = 1.0  # control point 1 moved right by the sliders
+    fig = panel.figure
+    ax = fig.axes[0]
+    start = pictures.BEZIER_POINTS[3]
+    end = start + np.array([-0.5, 0.8])
+    fig.canvas.draw()
+    a, b = ax.transData.transform([start, end])
+    MouseEvent("button_press_event", fig.canvas, *a, button=1)._process()
+    MouseEvent("motion_notify_event", fig.canvas, *b, button=1)._process()
+    MouseEvent("button_release_event", fig.canvas, *b, button=1)._process()
+    assert panel.error is None
+    assert panel.controls["point"].value == 3 and panel.controls["dx"].value == 0.0
+    moved = pictures.BEZIER_POINTS.copy()
+    moved[1] += (1.0, 0.0)
+    moved[3] = end
+    u = np.linspace(0, 1, 400)[:, None]
+    bernstein = np.hstack([comb(3, i) * u**i * (1 - u) ** (3 - i) for i in range(4)])
+    assert np.allclose(ax.lines[0].get_xydata(), bernstein @ moved)  # the Bezier curve
+    assert np.allclose(ax.lines[1].get_xydata(), moved)  # the control polygon
+    assert np.allclose(ax.lines[-1].get_xydata(), [end])  # the circle: the sliders' point
+    plt.close("all")
+
+
 @pytest.mark.parametrize(
     ("degree", "knot"), [(1, 0.05), (1, 0.95), (2, 0.5), (3, 0.95), (4, 0.05), (4, 0.95)]
 )
