@@ -1,7 +1,8 @@
 """Pictures of Lesson 2, *Arc length*: tables, quadrature, inversion and arc-length motion.
 
 Static figures return the :class:`matplotlib.figure.Figure` they draw; explorers return the
-``ipywidgets.interactive`` panel made by :func:`motionlib.viz.explore` (its first slider always
+panel made by :func:`motionlib.viz.explorer` (in JupyterLab a live canvas whose artists a slider
+updates in place; elsewhere an ``ipywidgets.interactive`` panel; its first slider always
 changes the picture); the animation returns JavaScript HTML from
 :func:`motionlib.viz.animation_html`. The mathematics comes from :mod:`motionlib.arclength`;
 this module draws it, and adds the few small helpers a picture needs (the lecture's two

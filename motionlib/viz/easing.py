@@ -7,7 +7,8 @@ arc-length inverse of Lesson 2 (:class:`motionlib.arclength.ArcLength`) it place
 .. math:: \\text{position}(t) = P\\big(u(L\\, s(t))\\big), \\qquad L = \\text{the path's length}.
 
 Static figures return the :class:`matplotlib.figure.Figure` they draw; explorers return the
-``ipywidgets.interactive`` panel made by :func:`motionlib.viz.explore` (their first slider always
+panel made by :func:`motionlib.viz.explorer` (in JupyterLab a live canvas whose artists a slider
+updates in place; elsewhere an ``ipywidgets.interactive`` panel; their first slider always
 changes the picture); animations return JavaScript HTML from
 :func:`motionlib.viz.animation_html`. The mathematics lives in :mod:`motionlib.easing` and
 :mod:`motionlib.arclength`; this module only draws it.
@@ -141,11 +142,6 @@ def _ease_or_linear(ease: Any) -> Any:
     if not callable(ease):
         raise ValueError(f"ease must be a distance-time function s(t) or None; got {ease!r}.")
     return ease
-
-
-def _marks(ax, marks: Sequence[float]) -> None:
-    for mark in marks:
-        ax.axvline(mark, color=COLORS["control"], ls=":", lw=1)
 
 
 # --------------------------------------------------------------------------------------------
