@@ -84,13 +84,22 @@ def check_live_matches_static(make, monkeypatch):
     its maximum, to its minimum, then every one back), the one figure updated in place draws
     exactly the picture the static path draws afresh (a new figure, one update) for the same
     values: no earlier value leaves a trace (stale limits, labels or marks)."""
+    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)  # keep the static figure
+    try:
+        _compare_live_with_static(make, monkeypatch)
+    finally:
+        plt.close("all")
+        # Importing ipympl's canvas makes it pyplot's backend; the tests draw with Agg.
+        plt.switch_backend("agg")
+
+
+def _compare_live_with_static(make, monkeypatch):
     monkeypatch.setenv("MOTIONLIB_VIZ", "live")
     plt.close("all")
     panel = make()
     fig = panel.figure
     steps = [(c, v) for c in panel.kwargs_widgets for v in (other_value(c), c.max, c.min)]
     steps += [(c, c.value) for c in panel.kwargs_widgets]
-    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)  # keep the static figure
     for control, value in steps:
         monkeypatch.setenv("MOTIONLIB_VIZ", "live")
         control.value = value
@@ -107,4 +116,3 @@ def check_live_matches_static(make, monkeypatch):
         assert after.shape == live.shape, control.description
         differing = np.count_nonzero(np.any(after != live, axis=2))
         assert differing == 0, f"{control.description} = {value}: {differing} pixels differ"
-    plt.close("all")
