@@ -102,6 +102,16 @@ def test_profile_figure_draws_each_ease_the_reference_and_the_marks(panels):
     assert labels == ["sine", "cubic", "constant speed"]
 
 
+def test_profile_figure_limits_hold_every_line():
+    eases = {"sine": easing.Sine(), "parabolic": easing.ConstantAcceleration(0.1, 0.9)}
+    fig = pictures.profile_figure(eases, panels=("distance", "velocity", "acceleration"))
+    for ax in fig.axes:
+        low, high = ax.get_ylim()
+        for line in ax.lines[:2]:
+            y = line.get_ydata()
+            assert low <= y.min() and y.max() <= high, ax.get_title()
+
+
 def test_profile_figure_without_reference_or_marks():
     fig = pictures.profile_figure({"linear": easing.Linear()}, reference=False, title="one")
     assert [len(ax.lines) for ax in fig.axes] == [1, 1]

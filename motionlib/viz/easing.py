@@ -229,7 +229,7 @@ def _profile_artists(
         ax.set_xlim(0, 1)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8, loc="upper left", framealpha=0.8)
-    heading = fig.suptitle(title or "", fontsize=11) if title else None
+    heading = fig.suptitle(title, fontsize=11) if title else None
 
     def update(eases: Mapping[str, Any], marks: ArrayLike = (), title: str | None = None):
         rows = [profile(ease, t, f"eases[{name!r}]") for name, ease in eases.items()]
@@ -243,6 +243,9 @@ def _profile_artists(
             heading.set_text(title)
 
     update(eases, marks, title)
+    for ax in axes:  # limits from the first data (the lines were added with placeholders)
+        ax.relim()
+        ax.autoscale_view()
     return update
 
 
