@@ -20,6 +20,7 @@ import pytest
 from _viztools import (
     check_every_control_changes_the_picture,
     check_first_slider_redraws,
+    check_live_matches_static,
     check_panel,
 )
 from hypothesis import given, settings
@@ -99,6 +100,16 @@ def test_profile_figure_draws_each_ease_the_reference_and_the_marks(panels):
         assert [line.get_xdata()[0] for line in ax.lines[3:]] == [0.3, 0.7]
     labels = [text.get_text() for text in fig.axes[0].get_legend().get_texts()]
     assert labels == ["sine", "cubic", "constant speed"]
+
+
+def test_profile_figure_limits_hold_every_line():
+    eases = {"sine": easing.Sine(), "parabolic": easing.ConstantAcceleration(0.1, 0.9)}
+    fig = pictures.profile_figure(eases, panels=("distance", "velocity", "acceleration"))
+    for ax in fig.axes:
+        low, high = ax.get_ylim()
+        for line in ax.lines[:2]:
+            y = line.get_ydata()
+            assert low <= y.min() and y.max() <= high, ax.get_title()
 
 
 def test_profile_figure_without_reference_or_marks():
@@ -408,6 +419,12 @@ EXPLORERS = {
 def test_explorer_is_an_interactive_panel_with_its_sliders(name):
     make, descriptions = EXPLORERS[name]
     check_panel(make(), descriptions)
+
+
+@pytest.mark.parametrize("name", EXPLORERS)
+def test_live_explorer_updated_in_place_draws_what_a_fresh_static_figure_draws(name, monkeypatch):
+    pytest.importorskip("ipympl")
+    check_live_matches_static(EXPLORERS[name][0], monkeypatch)
 
 
 @pytest.mark.parametrize("name", EXPLORERS)
