@@ -7,6 +7,8 @@ the angle it was turned to. Every explorer of the five lessons is checked live: 
 changes the picture and no callback raises.
 """
 
+import subprocess
+import sys
 import warnings
 
 import matplotlib
@@ -350,3 +352,20 @@ def test_a_live_figure_raises_no_warning(live):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         _explorer._live_figure(3, 2)
+
+
+def test_live_mode_leaves_pyplot_on_its_backend():
+    """Importing ipympl makes it pyplot's backend; the lessons' still figures must stay inline
+    pictures after the first live explorer (a fresh process: ipympl is imported here already)."""
+    script = (
+        "import matplotlib; matplotlib.use('agg'); import matplotlib.pyplot as plt\n"
+        "from motionlib.viz import _explorer\n"
+        "assert _explorer.ipympl_available()\n"
+        "fig = _explorer._live_figure(3, 2)\n"
+        "print(matplotlib.get_backend())\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "agg"

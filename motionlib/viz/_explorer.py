@@ -42,11 +42,21 @@ Update = Callable[..., None]
 
 
 def ipympl_available() -> bool:
-    """Whether ipympl (matplotlib's Jupyter widget canvas) can be imported."""
+    """Whether ipympl (matplotlib's Jupyter widget canvas) can be imported.
+
+    Importing ipympl makes it pyplot's backend; the backend in use before is put back, so that
+    the lessons' other figures stay inline pictures (only explorers get live canvases).
+    """
+    import matplotlib
+
+    before = matplotlib.get_backend()
     try:
         import ipympl.backend_nbagg  # noqa: F401
     except ImportError:
         return False
+    finally:
+        if matplotlib.get_backend() != before:
+            matplotlib.use(before)
     return True
 
 
