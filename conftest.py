@@ -32,6 +32,17 @@ def pytest_ignore_collect(collection_path, config):
     return None
 
 
+def pytest_collection_modifyitems(config, items):
+    """Files with slow or browser tests run first (in their own order), so that a parallel run
+    (pytest-xdist, whole files per worker) does not end with one worker on a long file."""
+    heavy = {
+        item.path
+        for item in items
+        if item.get_closest_marker("slow") or "browser" in item.path.parts
+    }
+    items.sort(key=lambda item: item.path not in heavy)
+
+
 @pytest.fixture(autouse=True)
 def _close_figures():
     """No test leaves matplotlib figures open for the next one."""
@@ -57,6 +68,12 @@ def pytest_configure(config):
     count = config.getoption("--busy")
     if count < 0:
         raise pytest.UsageError(f"--busy takes a number of processes >= 0, not {count}.")
+    worker = getattr(config, "workerinput", None)
+    if worker is not None:  # a pytest-xdist worker: the controller runs the busy processes
+        config.busy_pids = list(worker["busy_pids"])
+        config.busy_parent = worker["busy_parent"]
+        return
+    config.busy_parent = os.getpid()
     for _ in range(count):
         # Own session, so that the kill below takes exactly these processes and nothing else.
         _BUSY.append(
@@ -71,6 +88,13 @@ def pytest_configure(config):
     if count:
         pids = ", ".join(str(p.pid) for p in _BUSY)
         print(f"--busy: {count} busy processes beside the tests (pids {pids})", flush=True)
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_configure_node(node):
+    """pytest-xdist: each worker learns the controller's busy processes."""
+    node.workerinput["busy_pids"] = node.config.busy_pids
+    node.workerinput["busy_parent"] = node.config.busy_parent
 
 
 def pytest_unconfigure(config):

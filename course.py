@@ -112,10 +112,24 @@ def lab() -> int:
     return 0
 
 
+def parallel(args: list[str]) -> list[str]:
+    """pytest-xdist options: one worker per core (at most 4), whole files to a worker (a
+    notebook's cells share one kernel, a browser file one JupyterLab); none if ARGS choose."""
+    chosen = any(
+        a in ("-n", "--numprocesses", "no:xdist") or a.startswith(("-n", "--numprocesses="))
+        for a in args
+    )
+    cores = os.cpu_count() or 1
+    if chosen or cores < 2:
+        return []
+    return ["-n", str(min(cores, 4)), "--dist", "loadfile"]
+
+
 def test(args: list[str]) -> int:
     ensure_venv("test")
     if browser_tests_selected(args):
         ensure_chromium()
+    args = [*parallel(args), *args]
     env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
     print("+ pytest", " ".join(args), flush=True)
     return subprocess.run([str(PYTHON), "-m", "pytest", *args], cwd=ROOT, env=env).returncode

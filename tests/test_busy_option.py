@@ -1,6 +1,5 @@
 """`pytest --busy N` really loads the machine while the tests run, and cleans up after itself."""
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -30,7 +29,8 @@ def test_busy_processes_match_the_option(request):
     wanted = request.config.getoption("--busy")
     started = request.config.busy_pids
     assert len(started) == wanted
-    assert _busy_children(os.getpid()) == sorted(started)  # all running, as children of pytest
+    # all running, as children of pytest (of the controller when pytest-xdist runs workers)
+    assert _busy_children(request.config.busy_parent) == sorted(started)
 
 
 def test_busy_two_runs_two_loops_and_stops_them():

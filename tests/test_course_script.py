@@ -44,3 +44,20 @@ def test_later_use_only_checks(course, capsys):
     course.ensure_venv(None)
     out = capsys.readouterr().out
     assert "First use" not in out and "checking that" in out
+
+
+@pytest.mark.parametrize(
+    ("cores", "args", "added"),
+    [
+        (2, [], ["-n", "2", "--dist", "loadfile"]),
+        (16, ["-m", "not browser"], ["-n", "4", "--dist", "loadfile"]),
+        (1, [], []),
+        (2, ["-n", "0", "tests/test_easing.py"], []),
+        (2, ["-n3"], []),
+        (2, ["--numprocesses=3"], []),
+        (2, ["-p", "no:xdist"], []),
+    ],
+)
+def test_the_suite_runs_one_worker_per_core_unless_told(course, monkeypatch, cores, args, added):
+    monkeypatch.setattr(course.os, "cpu_count", lambda: cores)
+    assert course.parallel(args) == added
