@@ -336,6 +336,7 @@ EXPLORERS = {
     "blended_parabolas_explorer": (pictures.blended_parabolas_explorer, ["s", "segment"]),
     "bspline_explorer": (pictures.bspline_explorer, ["knot", "degree"]),
     "nurbs_explorer": (pictures.nurbs_explorer, ["weight", "point"]),
+    "multiplicity_explorer": (pictures.multiplicity_explorer, ["multiplicity", "degree"]),
 }
 
 
@@ -553,6 +554,37 @@ def test_multiplicity_explorer_sliders_redraw():
     plt.close("all")
     panel.f(multiplicity=4, degree=2)  # cut back to the degree: C0
     assert "repeated 2x" in plt.gcf().axes[0].get_title()
+
+
+@pytest.mark.parametrize(("multiplicity", "degree"), [(1, 3), (2, 2), (3, 4), (3, 3)])
+def test_live_multiplicity_explorer_draws_the_derivatives_scipy_computes(
+    monkeypatch, multiplicity, degree
+):
+    """The panels of orders 1..p hold scipy's derivatives of the same B-spline on either side of
+    the knot; the panels above p are hidden; the shaded one is order p - m + 1."""
+    pytest.importorskip("ipympl")
+    scipy_interpolate = pytest.importorskip("scipy.interpolate")
+    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+    panel = pictures.multiplicity_explorer()
+    panel.controls["degree"].value = degree
+    panel.controls["multiplicity"].value = multiplicity
+    assert panel.error is None
+    points = pictures.MULTIPLICITY_POINTS
+    m = min(multiplicity, degree, len(points) - degree - 1)
+    knots = pictures.multiplicity_knots(len(points), degree, m)
+    oracle = scipy_interpolate.BSpline(knots, points, degree)
+    axes = panel.figure.axes
+    assert [ax.get_visible() for ax in axes[1:]] == [order <= degree for order in range(1, 5)]
+    for order in range(1, degree + 1):
+        ax = axes[order]
+        for line in ax.lines[:4]:
+            u, value = line.get_xdata(), line.get_ydata()
+            component = 0 if line.get_color() == ax.lines[0].get_color() else 1
+            assert np.allclose(value, oracle(u, nu=order)[:, component], rtol=1e-9,
+                               atol=1e-9 * np.abs(value).max())  # fmt: skip
+        shaded = ax.get_facecolor()[:3] != (1.0, 1.0, 1.0)
+        assert shaded == (order == degree - m + 1), order
+    plt.switch_backend("agg")
 
 
 def test_bspline_explorer_knot_merges_with_an_interior_neighbour_not_with_the_ends():

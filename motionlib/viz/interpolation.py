@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike
 
 from .. import curves
 from .._validate import FloatArray, as_order, as_parameter, as_points, as_scalar, shape_output
-from ._common import COLORS, animation_html, explore, figure, float_slider, int_slider, plot_polygon
+from ._common import COLORS, animation_html, figure, float_slider, int_slider, plot_polygon
 from ._explorer import Draggable, explorer
 
 if TYPE_CHECKING:
@@ -44,6 +44,8 @@ ZIGZAG = np.array(
 MULTIPLICITY_POINTS = np.array(
     [[0.0, 0.0], [1.0, 2.0], [2.5, 2.6], [3.5, 1.2], [5.0, 0.4], [5.6, 2.0], [7.0, 2.2]]
 )
+#: The largest degree of :func:`multiplicity_explorer` (its degree slider runs from 2).
+_MAX_MULTIPLICITY_DEGREE = 4
 
 #: Keys with very uneven spacing: uniform Catmull-Rom loops between the close pairs.
 UNEVEN = np.array([[0.0, 0.0], [2.0, 3.0], [2.4, 3.0], [4.4, 0.0], [4.8, 0.1], [6.5, 2.0]])
@@ -1301,31 +1303,84 @@ def multiplicity_explorer(control_points: ArrayLike | None = None) -> interactiv
     Above, the curve and the point at the repeated knot; below, the x and y components of its
     derivatives of order 1 to ``p``. At multiplicity ``m`` the derivatives of order up to
     ``p - m`` are continuous at the knot and order ``p - m + 1`` jumps (a multiplicity above
-    the degree is cut back to it).
+    the degree is cut back to it). The figure holds a panel for every order up to the largest
+    degree; those above ``p`` are hidden and the others share the height.
     """
     points = _planar(control_points, MULTIPLICITY_POINTS, "control_points", min_count=6)
+    degrees = range(2, min(_MAX_MULTIPLICITY_DEGREE, len(points) - 2) + 1)
 
-    def draw(multiplicity: int, degree: int) -> None:
+    def spline_for(multiplicity: int, degree: int):
         m = min(multiplicity, degree, len(points) - degree - 1)
-        t = multiplicity_knots(len(points), degree, m)
-        spline = curves.BSpline(points, degree=degree, knots=t)
-        knot = _middle_knot(t)
-        fig, axes = plt.subplots(
-            degree + 1,
-            1,
-            figsize=(6.5, 2.6 + 1.2 * degree),
-            gridspec_kw={"height_ratios": [2.4] + [1] * degree},
-        )
-        plot_polygon(axes[0], points)
-        _draw(axes[0], spline, label=f"degree {degree}")
-        axes[0].plot(*spline(knot), "D", color=COLORS["highlight"], ms=7, label=f"C({knot:g})")
-        _finish(axes[0], f"middle knot repeated {m}x: $C^{{{degree - m}}}$ there", equal=False)
-        _derivative_panels(axes[1:], spline, knot, range(1, degree + 1))
-        axes[degree - m + 1].set_facecolor("#fbeeee")
-        fig.tight_layout()
+        knots = multiplicity_knots(len(points), degree, m)
+        return m, curves.BSpline(points, degree=degree, knots=knots), _middle_knot(knots)
 
-    return explore(
-        draw,
+    def setup(fig):
+        top = fig.add_subplot()
+        plot_polygon(top, points)
+        curve = _draw(top, curves.BSpline(points, degree=2), label="degree")
+        (mark,) = top.plot([], [], "D", color=COLORS["highlight"], ms=7, label="C(u)")
+        _finish(top, "middle knot", equal=False)
+        labels = top.get_legend().get_texts()
+        panels = []
+        for order in range(1, degrees[-1] + 1):
+            ax = fig.add_subplot()
+            lines = [
+                ax.plot([], [], color=color, lw=1.6, label=f"{name}{chr(39) * order}(u)")[0]
+                for name, color in (("x", COLORS["curve"]), ("y", COLORS["second"]))
+            ]
+            lines += [ax.plot([], [], color=line.get_color(), lw=1.6)[0] for line in lines]
+            knot_line = ax.axvline(0.5, color=COLORS["highlight"], lw=1, ls=":")
+            ax.set_ylabel(f"order {order}", fontsize=8)
+            ax.tick_params(labelsize=7)
+            ax.set_xlim(0.0, 1.0)
+            ax.legend(fontsize=7, loc="upper left", ncol=2)
+            panels.append((ax, lines, knot_line))
+        layouts = {
+            p: fig.add_gridspec(
+                p + 1,
+                1,
+                height_ratios=[2.4] + [1] * p,
+                left=0.1,
+                right=0.97,
+                top=0.95,
+                bottom=0.07,
+                hspace=0.55,
+            )
+            for p in degrees
+        }
+
+        def update(multiplicity: int, degree: int) -> None:
+            m, spline, knot = spline_for(multiplicity, degree)
+            curve.set_data(*_samples(spline)[1].T)
+            mark.set_data([spline(knot)[0]], [spline(knot)[1]])
+            labels[1].set_text(f"degree {degree}")
+            labels[2].set_text(f"C({knot:g})")
+            top.set_title(f"middle knot repeated {m}x: $C^{{{degree - m}}}$ there")
+            grid = layouts[degree]
+            top.set_position(grid[0].get_position(fig))
+            u = np.linspace(*spline.domain, 801)
+            u = u[np.abs(u - knot) > 1e-9]  # no sample on the knot itself: the jump stays a gap
+            pieces = [u[u < knot], u[u > knot]]
+            for order, (ax, lines, knot_line) in enumerate(panels, start=1):
+                ax.set_visible(order <= degree)
+                if order > degree:
+                    continue
+                ax.set_position(grid[order].get_position(fig))
+                for side, piece in enumerate(pieces):
+                    values = np.atleast_2d(spline.derivative(piece, order))
+                    lines[2 * side].set_data(piece, values[:, 0])
+                    lines[2 * side + 1].set_data(piece, values[:, 1])
+                knot_line.set_xdata([knot, knot])
+                ax.set_facecolor("#fbeeee" if order == degree - m + 1 else "white")
+                ax.set_xlabel("u" if order == degree else "")
+                ax.relim()
+                ax.autoscale_view(scalex=False)
+
+        return update
+
+    return explorer(
+        setup,
+        (6.5, 2.6 + 1.2 * degrees[-1]),
         multiplicity=int_slider(1, 1, 4, description="multiplicity"),
-        degree=int_slider(3, 2, 4, description="degree"),
+        degree=int_slider(3, 2, degrees[-1], description="degree"),
     )
