@@ -106,3 +106,109 @@ def run(quick: bool = False) -> list[Result]:
             )
         )
     return results
+
+
+# --------------------------------------------------------------------------------------------
+# In the kernel: what one slider step costs there (no browser)
+# --------------------------------------------------------------------------------------------
+
+#: Every live explorer of the lessons, as ``module.function(args)``.
+EXPLORERS = [
+    ("interpolation", "curve_explorer", ("bezier",)),
+    ("interpolation", "curve_explorer", ("polyline",)),
+    ("interpolation", "hermite_explorer", ()),
+    ("interpolation", "de_casteljau_explorer", ()),
+    ("interpolation", "catmull_rom_explorer", ()),
+    ("interpolation", "kochanek_bartels_explorer", ()),
+    ("interpolation", "blended_parabolas_explorer", ()),
+    ("interpolation", "bspline_explorer", ()),
+    ("interpolation", "nurbs_explorer", ()),
+    ("arclength", "table_explorer", ()),
+    ("arclength", "tolerance_explorer", ()),
+    ("arclength", "inverse_explorer", ()),
+    ("rotation", "euler_explorer", ()),
+    ("rotation", "quaternion_explorer", ()),
+    ("rotation", "flight_explorer", ()),
+    ("paths", "frame_explorer", ()),
+    ("paths", "banking_explorer", ()),
+    ("paths", "flight_explorer", ()),
+    ("paths", "smoothing_explorer", ()),
+    ("paths", "path_editor", ()),
+    ("easing", "cubic_explorer", ()),
+    ("easing", "sinusoidal_pieces_explorer", ()),
+    ("easing", "constant_acceleration_explorer", ()),
+    ("easing", "ease_explorer", ()),
+    ("easing", "velocity_explorer", ()),
+    ("easing", "position_time_explorer", ()),
+]
+
+
+def kernel_step_costs(plain: bool = False, repeats: int = 5) -> dict[str, float]:
+    """Seconds one slider step costs in the kernel, best of ``repeats``, for every slider.
+
+    A step is: set the slider one step on (``refresh`` runs ``update`` and draws), then what
+    the browser's request for a picture makes the kernel do, until the PNG is ready to send.
+    ``plain``: as before the fast canvas (ipympl's ``Canvas``, ``draw_idle``, then a full draw
+    and the PNG at zlib's default level); otherwise :class:`motionlib.viz._blit.LiveCanvas`.
+    The browser is taken as present (no data-URL copy of each picture is encoded).
+    """
+    import importlib
+    import time
+    from unittest import mock
+
+    import matplotlib.pyplot as plt
+    from IPython.display import display  # noqa: F401  (the explorers display their panel)
+
+    os.environ["MOTIONLIB_VIZ"] = "live"
+    from ipympl.backend_nbagg import Canvas
+
+    from motionlib.viz import _blit
+
+    patches = [mock.patch("IPython.display.display", lambda *a, **k: None)]
+    if plain:
+        patches.append(mock.patch.object(_blit, "LiveCanvas", Canvas))
+    costs: dict[str, float] = {}
+    for patch in patches:
+        patch.start()
+    try:
+        for module, name, args in EXPLORERS:
+            panel = getattr(importlib.import_module(f"motionlib.viz.{module}"), name)(*args)
+            canvas = panel.figure.canvas
+            canvas.syncing_data_url = False
+            for control in panel.kwargs_widgets:
+                if not hasattr(control, "step"):
+                    continue
+                start = control.value
+                best = float("inf")
+                for k in range(repeats + 1):
+                    up = start + control.step if start + control.step <= control.max else None
+                    value = (
+                        (up if up is not None else start - control.step) if k % 2 == 0 else start
+                    )
+                    began = time.perf_counter()
+                    control.value = value
+                    if plain:
+                        canvas.handle_draw({})
+                    elapsed = time.perf_counter() - began
+                    if k:  # the first step may widen a front layer (one full draw)
+                        best = min(best, elapsed)
+                costs[f"{name}{args}: {control.description}"] = best
+            plt.close("all")
+    finally:
+        for patch in patches:
+            patch.stop()
+    return costs
+
+
+if __name__ == "__main__":
+    import argparse
+
+    parser = argparse.ArgumentParser(description="in-kernel cost of a slider step")
+    parser.add_argument("--plain", action="store_true", help="ipympl's canvas, as before")
+    options = parser.parse_args()
+    every = kernel_step_costs(plain=options.plain)
+    for label, seconds in every.items():
+        print(f"{seconds * 1e3:8.1f} ms  {label}")
+    values = sorted(every.values())
+    print(f"{len(values)} sliders: median {statistics.median(values) * 1e3:.1f} ms, "
+          f"p90 {percentile(values, 0.9) * 1e3:.1f} ms")  # fmt: skip

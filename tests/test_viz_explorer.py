@@ -7,6 +7,7 @@ the angle it was turned to. Every explorer of the five lessons is checked live: 
 changes the picture and no callback raises.
 """
 
+import io
 import subprocess
 import sys
 import warnings
@@ -21,6 +22,8 @@ import numpy as np
 import pytest
 from _viztools import other_value
 from matplotlib.backend_bases import MouseEvent
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from PIL import Image
 
 from motionlib import curves, viz
 from motionlib.viz import _explorer
@@ -369,3 +372,140 @@ def test_live_mode_leaves_pyplot_on_its_backend():
     )
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "agg"
+
+
+# --------------------------------------------------------------------------------------------
+# Live: the fast canvas (blitted steps, fast PNG, pictures sent at once)
+# --------------------------------------------------------------------------------------------
+
+
+def full_draw(fig):
+    """The figure drawn the plain way (Agg, every artist in order), as RGBA pixels."""
+    FigureCanvasAgg.draw(fig.canvas)
+    return np.asarray(fig.canvas.buffer_rgba()).copy()
+
+
+def on_screen(fig):
+    """The picture the live canvas last made (and sent), without drawing again."""
+    return np.asarray(fig.canvas.buffer_rgba()).copy()
+
+
+TWO_D = sorted(n for n in EXPLORERS if n.split(".")[0] in ("l1", "l2", "l5"))
+#: Explorers whose axis limits follow the values at every step (their acceleration axes):
+#: every step is a full draw there.
+LIMITS_FOLLOW = {"l5.constant_acceleration_explorer", "l5.sinusoidal_pieces_explorer"}
+
+
+@pytest.mark.parametrize("name", TWO_D)
+def test_every_blitted_step_of_a_2d_explorer_is_the_full_draw(live, name):
+    """After each step of a run of slider changes (every control to a nearby value, to its
+    maximum, to its minimum, then back, twice), the picture the canvas sent equals, pixel for
+    pixel, the plain full draw of the same figure; and most steps are blitted (except where
+    the limits change at every step)."""
+    panel = EXPLORERS[name]()
+    fig = panel.figure
+    assert type(fig.canvas).__name__ == "LiveCanvas"
+    steps = [(c, v) for c in panel.kwargs_widgets for v in (other_value(c), c.max, c.min)]
+    steps += [(c, c.value) for c in panel.kwargs_widgets]
+    kinds = []
+    for control, value in steps * 2:
+        control.value = value
+        assert panel.error is None, f"{control.description}: {panel.error}"
+        kinds.append(fig.canvas.last_draw)
+        sent = on_screen(fig)
+        full = full_draw(fig)
+        differing = np.count_nonzero(np.any(sent != full, axis=2))
+        assert differing == 0, f"{control.description} = {value}: {differing} pixels differ"
+    if name in LIMITS_FOLLOW:
+        assert set(kinds) == {"full"}, kinds
+    else:
+        assert kinds.count("blit") >= len(steps) // 2, kinds
+
+
+def test_3d_explorers_draw_in_full(live):
+    panel = l3.euler_explorer()
+    control = panel.kwargs_widgets[0]
+    for value in (other_value(control), control.min):
+        control.value = value
+        assert panel.figure.canvas.last_draw == "full"
+
+
+def _legend_over_a_moving_line():
+    fig = _explorer._live_figure(4, 3)
+    ax = fig.add_subplot()
+    x = np.linspace(0, 1, 50)
+    (line,) = ax.plot(x, 0 * x, lw=3, label="moving")
+    ax.plot(x, x, label="still")
+    ax.set_ylim(-1.2, 1.2)
+    ax.legend(loc="upper right", framealpha=0.5)
+    fig.canvas.draw()
+    return fig, line, x
+
+
+def test_a_static_legend_a_moving_line_passes_under_is_painted_over_it():
+    """The line starts far from the legend (a blit need not repaint the legend), then moves
+    under it: the blitted picture must still show the half-transparent legend above it."""
+    fig, line, x = _legend_over_a_moving_line()
+    canvas = fig.canvas
+    for level in (-0.9, -0.8, -0.7, 0.0, 0.9, 1.0, -0.9):
+        line.set_ydata(0 * x + level)
+        canvas.draw_changed()
+        sent = on_screen(fig)
+        assert np.array_equal(sent, full_draw(fig)), level
+    assert canvas.last_draw == "blit"
+
+
+def test_a_changed_limit_is_drawn_in_full():
+    fig, line, x = _legend_over_a_moving_line()
+    line.set_ydata(0 * x - 0.5)
+    fig.canvas.draw_changed()
+    line.set_ydata(0 * x - 0.6)
+    fig.canvas.draw_changed()
+    assert fig.canvas.last_draw == "blit"
+    fig.axes[0].set_ylim(-2, 2)
+    fig.canvas.draw_changed()
+    assert fig.canvas.last_draw == "full"
+    assert np.array_equal(on_screen(fig), full_draw(fig))
+
+
+def _decoded(png: bytes) -> np.ndarray:
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))
+
+
+def test_pictures_are_sent_as_fast_pngs_whole_then_as_differences():
+    """The first picture is the whole figure, lossless; the next one (ipympl's diff mode) has
+    exactly the changed pixels, the rest transparent, so the browser's picture is the new one."""
+    fig, line, x = _legend_over_a_moving_line()
+    canvas = fig.canvas
+    canvas._force_full = True
+    canvas._png_is_old = True
+    first = _decoded(canvas.get_diff_image())
+    assert canvas._current_image_mode == "full"
+    assert np.array_equal(first, on_screen(fig))
+    assert canvas.get_diff_image() is None  # nothing new drawn
+    line.set_ydata(0 * x + 0.3)
+    canvas.draw_changed()  # sends the difference (and keeps it as the last picture)
+    canvas._last_buff = first.view(np.uint32)[..., 0].copy()
+    canvas._png_is_old = True
+    diff = _decoded(canvas.get_diff_image())
+    assert canvas._current_image_mode == "diff"
+    shown = np.where(diff[..., 3:] == 0, first, diff)
+    assert np.array_equal(shown, on_screen(fig))
+    assert 0 < np.count_nonzero(diff[..., 3]) < diff[..., 3].size // 4
+
+
+def test_a_slider_step_sends_its_picture_without_a_browser_round_trip(live):
+    """A slider change draws and sends at once (no "draw" request to the browser first); a
+    drag asks the browser (which waits for one picture at a time) instead."""
+    panel = l1.catmull_rom_explorer()
+    canvas = panel.figure.canvas
+    sent, events = [], []
+    canvas.send_binary = lambda data: sent.append(data)
+    canvas.send_event = lambda kind, **kwargs: events.append(kind)
+    control = panel.kwargs_widgets[0]
+    control.value = other_value(control)
+    assert len(sent) == 1 and "draw" not in events
+    panel.refresh(at_once=False)
+    assert len(sent) == 1 and events.count("draw") == 1
+    canvas.handle_draw({"type": "draw"})
+    assert len(sent) == 2

@@ -108,11 +108,13 @@ def _setup_result(result: Any) -> tuple[Update, list[Draggable]]:
 
 def _live_figure(width: float, height: float):
     """A matplotlib figure on its own ipympl canvas widget (pyplot's backend is untouched)."""
-    from ipympl.backend_nbagg import Canvas, FigureManager
+    from ipympl.backend_nbagg import FigureManager
     from matplotlib.figure import Figure
 
+    from ._blit import LiveCanvas
+
     fig = Figure(figsize=(width, height))
-    canvas = Canvas(fig)
+    canvas = LiveCanvas(fig)
     with warnings.catch_warnings():
         # ipympl 0.10's Toolbar passes the canvas on to traitlets' HasTraits.__init__, which
         # warns about it each time; the toolbar works (and is hidden here anyway).
@@ -171,8 +173,14 @@ class LivePanel:
     def kwargs(self) -> dict[str, Any]:
         return {name: control.value for name, control in self.controls.items()}
 
-    def refresh(self) -> None:
-        """Update the artists for the current values and redraw; an error is shown, not raised."""
+    def refresh(self, at_once: bool = True) -> None:
+        """Update the artists for the current values and redraw; an error is shown, not raised.
+
+        ``at_once``: draw now and send the picture (a slider change: ipywidgets sends a control's
+        next value only once the kernel is idle again, so changes never queue up behind draws);
+        otherwise ask the browser to ask for a picture (``draw_idle``: a mouse drag, whose
+        events are not throttled so; the browser waits for one picture at a time).
+        """
         try:
             self.update(**self.kwargs)
         except Exception as exc:  # a slider callback must not die silently
@@ -182,7 +190,11 @@ class LivePanel:
             if self.error:
                 self.error = None
                 self._message.value = ""
-        self.figure.canvas.draw_idle()
+        canvas = self.figure.canvas
+        if at_once and hasattr(canvas, "draw_changed"):
+            canvas.draw_changed()
+        else:
+            canvas.draw_idle()
         if self.draggables:
             self._handles.value = json.dumps(self.handle_positions())
 
@@ -219,7 +231,7 @@ class LivePanel:
             if drag.picked is None or event.xdata is None or event.inaxes is not self._axes(drag):
                 continue
             drag.points[drag.picked] = (event.xdata, event.ydata)
-            self.refresh()
+            self.refresh(at_once=False)
 
     def _axes(self, drag: Draggable):
         if drag.ax is not None:

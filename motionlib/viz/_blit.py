@@ -1,0 +1,351 @@
+"""A live canvas that answers a slider step quickly: blitting of 2-D axes and a fast PNG.
+
+A slider step of a live explorer changes the data of a few artists. Drawing the whole figure
+again re-renders everything else too (tick labels, legends, titles: most of the cost), and
+ipympl then sends the picture as a PNG compressed at zlib's default level. :class:`LiveCanvas`
+(an ipympl ``Canvas``) does less, with the same picture as a result:
+
+- **Layers.** For each 2-D axes its artists are taken in the order ``Axes.draw`` paints them
+  (stable sort by ``zorder``). The *front* layer starts at the first artist an update has changed
+  (found by its ``stale`` flag) and holds every artist painted after it; everything before it,
+  and everything outside the axes, is the *background*. A full draw paints the background, keeps
+  a copy of it (``copy_from_bbox``) and then paints the front layers on top, which is exactly the
+  order ``Figure.draw`` uses, so the picture is the full draw's.
+- **Blit.** :meth:`LiveCanvas.draw_changed` restores the kept background and paints only the
+  front layers, when that gives the full draw's picture: only artists of front layers changed,
+  no limits, size, resolution or set of artists changed, no 3-D axes, images or layout engine
+  involved, and the axes do not overlap. Otherwise it draws the full figure (and re-partitions).
+- **Fast PNG.** Pictures (full or, as ipympl does, the difference to the last one) are encoded
+  with zlib level 1 (PIL ``compress_level=1``): several times faster than the default level for
+  a somewhat larger image, which a local browser receives at once.
+
+References: matplotlib's "Faster rendering by using blitting" (``copy_from_bbox``,
+``restore_region``, ``draw_artist``), and its WebAgg protocol (a ``full`` or ``diff`` image mode
+followed by a PNG).
+"""
+
+from __future__ import annotations
+
+from io import BytesIO
+from operator import attrgetter
+from typing import Any
+
+import numpy as np
+from ipympl.backend_nbagg import Canvas
+from matplotlib.axis import Axis
+from matplotlib.image import AxesImage
+from matplotlib.layout_engine import PlaceHolderLayoutEngine
+from matplotlib.legend import Legend
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+from matplotlib.text import Text
+from PIL import Image
+
+#: zlib level of the PNG pictures sent to the browser (1: fastest).
+PNG_LEVEL = 1
+
+
+def paint_order(ax) -> list[Any]:
+    """The artists of a 2-D axes in the order ``Axes.draw`` paints them (after its patch)."""
+    artists = ax.get_children()
+    artists.remove(ax.patch)
+    if not (ax.axison and ax.get_frame_on()):
+        artists = [a for a in artists if a not in ax.spines.values()]
+    if not ax.axison:
+        artists = [a for a in artists if a not in ax._axis_map.values()]
+    return sorted((a for a in artists if not a.get_animated()), key=attrgetter("zorder"))
+
+
+def _layout_on_draw(fig) -> bool:
+    """Whether a layout engine places the axes anew at each draw (``tight_layout()`` once
+    leaves a placeholder engine, which does nothing)."""
+    engine = fig.get_layout_engine()
+    return engine is not None and not isinstance(engine, PlaceHolderLayoutEngine)
+
+
+#: Extra pixels around an artist's extent when deciding whether two artists may touch
+#: (antialiasing, line caps and joins).
+PAD = 3.0
+
+_EXTENTS = (Line2D, Text, Legend, Patch)
+
+
+def _extent(artist, renderer):
+    """The artist's painted extent in pixels, padded; None when it cannot be trusted."""
+    if not isinstance(artist, _EXTENTS):
+        return None
+    if isinstance(artist, Text) and artist.get_bbox_patch() is not None:
+        return None  # its box is painted beyond the text's extent
+    if isinstance(artist, Patch):
+        # the outline itself (a spine's own extent would take in its axis's ticks, slowly)
+        box = artist.get_path().get_extents(artist.get_transform())
+    else:
+        box = artist.get_window_extent(renderer)
+    pad = PAD
+    if isinstance(artist, (Line2D, Patch)):
+        pad += (artist.get_linewidth() or 0.0) * artist.figure.dpi / 72.0
+    return box.padded(pad)
+
+
+def _placed_by_data(artist) -> bool:
+    """A legend at ``loc="best"`` moves away from the data at each draw."""
+    return isinstance(artist, Legend) and getattr(artist, "_loc", 0) == 0
+
+
+def _may_touch(low, low_box, high, high_box) -> bool:
+    """Whether ``low`` (painted first) may share pixels with ``high``: their padded extents
+    overlap (anything whose extent matplotlib does not give reliably counts as touching); a
+    plain line is tested along its path, not only by its bounding box."""
+    if low_box is None or high_box is None:
+        return True
+    if not low_box.overlaps(high_box):
+        return False
+    plain_line = (
+        isinstance(low, Line2D)
+        and low.get_marker() in ("None", None, "", " ")
+        and low.get_drawstyle() == "default"
+    )
+    if plain_line:
+        path = low.get_transform().transform_path(low.get_path())
+        grown = high_box.padded(PAD + low.get_linewidth() * low.figure.dpi / 72.0)
+        return bool(path.intersects_bbox(grown, filled=False))
+    return True
+
+
+def _parts(artist) -> list[Any]:
+    """An artist and the artists it is made of (a legend's texts and handles, ...); an axis is
+    taken as one (its own methods mark it changed)."""
+    if isinstance(artist, Axis):
+        return [artist]
+    found = [artist]
+    for child in artist.get_children():
+        found.extend(_parts(child))
+    return found
+
+
+def _changed(artist) -> bool:
+    """Whether the artist or one of its parts changed since it was drawn (its ``stale`` flag:
+    a part's change, e.g. a legend text's ``set_text``, does not always reach its owner)."""
+    return any(part.stale for part in _parts(artist))
+
+
+def _is_3d(ax) -> bool:
+    return getattr(ax, "name", "") == "3d"
+
+
+class LiveCanvas(Canvas):
+    """An ipympl canvas that blits 2-D slider steps and sends fast-compressed PNGs.
+
+    ``draw()`` is a full draw that also keeps the background; ``draw_changed()`` is what a live
+    explorer calls after ``update``: a blit when it gives the full draw's picture, else a full
+    draw. Both send the picture to the browser at once. A ``draw`` request from the browser
+    (after ``draw_idle``, e.g. while a point is dragged or a 3-D view turned) is answered by
+    ``draw_changed`` too.
+    """
+
+    def __init__(self, figure, *args: Any, **kwargs: Any) -> None:
+        super().__init__(figure, *args, **kwargs)
+        self._background = None
+        #: The artists (by id) painted over the kept background at each step.
+        self._front: set[int] = set()
+        #: Painted extents of the artists (by id) since the last full draw.
+        self._extents: dict[int, Any] = {}
+        self._key: tuple | None = None
+        #: How the last picture was made: "full" or "blit" (the tests read it).
+        self.last_draw = ""
+
+    # ----------------------------------------------------------------------------------------
+    # drawing
+    # ----------------------------------------------------------------------------------------
+
+    def _state(self) -> tuple:
+        """What a blit needs unchanged since the background was kept."""
+        fig = self.figure
+        return (
+            tuple(fig.bbox.bounds),
+            fig.dpi,
+            tuple(map(id, fig.get_children())),
+            tuple(
+                (
+                    id(ax),
+                    tuple(ax.viewLim.bounds),
+                    tuple(ax.bbox.bounds),
+                    tuple(map(id, paint_order(ax))),
+                )
+                for ax in fig.axes
+            ),
+        )
+
+    def _blit_possible(self) -> bool:
+        fig = self.figure
+        if _layout_on_draw(fig) or fig.legends or fig.images or fig.subfigs:
+            return False
+        if any(_is_3d(ax) or not ax.get_visible() for ax in fig.axes):
+            return False
+        if any(isinstance(a, AxesImage) for ax in fig.axes for a in ax.get_children()):
+            return False
+        boxes = [ax.bbox for ax in fig.axes]
+        if any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1 :]):
+            return False
+        return True
+
+    def _settle(self) -> None:
+        """Mark every artist drawn (invisible ones stay stale otherwise and would look changed)."""
+        for artist in self.figure.texts:
+            for part in _parts(artist):
+                part.stale = False
+        for ax in self.figure.axes:
+            for artist in ax.get_children():
+                for part in _parts(artist):
+                    part.stale = False
+
+    def _front_in_order(self) -> list[Any]:
+        """The front artists in the order ``Figure.draw`` paints them: each axes' own, then
+        the figure's texts (above every axes)."""
+        fig = self.figure
+        inside = [a for ax in fig.axes for a in paint_order(ax) if id(a) in self._front]
+        texts = sorted(fig.texts, key=attrgetter("zorder"))
+        return inside + [t for t in texts if id(t) in self._front]
+
+    def draw(self) -> None:
+        """Draw the whole figure (keeping the background of the front artists) and send it."""
+        self.last_draw = "full"
+        if not self._blit_possible():
+            self._background = None
+            self._key = None
+            super().draw()
+            self._settle()
+            return
+        front = self._front_in_order()
+        self._front = {id(a) for a in front}
+        self._extents = {}
+        for artist in front:
+            artist.set_animated(True)
+        try:
+            self._png_is_old = True
+            renderer = self.get_renderer()
+            renderer.clear()
+            self.figure.draw(renderer)
+            self._background = self.copy_from_bbox(self.figure.bbox)
+        finally:
+            for artist in front:
+                artist.set_animated(False)
+        self._paint(front)
+        self._key = self._state()
+        self._settle()
+        self.manager.refresh_all()
+
+    def _paint(self, artists: list[Any]) -> None:
+        renderer = self.get_renderer()
+        for artist in artists:
+            artist.draw(renderer)
+
+    def _needed_in_front(self) -> set[int] | None:
+        """The artists a blit must paint: the changed ones, and every other one painted after
+        (above) a front artist of its axes where the two may touch; None when a blit cannot
+        give the full draw's picture."""
+        renderer = self.get_renderer()
+        need = set(self._front)
+        extents = self._extents
+
+        def extent(artist):
+            key = id(artist)
+            if key not in extents:
+                extents[key] = _extent(artist, renderer)
+            return extents[key]
+
+        for ax in self.figure.axes:
+            order = paint_order(ax)
+            changed = [_changed(a) for a in order]
+            moved = any(changed)
+            for artist, change in zip(order, changed, strict=True):
+                if change or (moved and _placed_by_data(artist)):
+                    need.add(id(artist))
+                    extents.pop(id(artist), None)
+            below: list[Any] = []
+            for artist in order:
+                if not artist.get_visible():
+                    continue
+                if id(artist) not in need:
+                    if not below or not any(
+                        _may_touch(f, extent(f), artist, extent(artist)) for f in below
+                    ):
+                        continue
+                    need.add(id(artist))
+                below.append(artist)
+        # The figure's texts are painted after every axes: each must stay clear of the axes
+        # (and of what their front artists paint outside them); a changed one joins the front.
+        fronts = [extent(a) for ax in self.figure.axes for a in paint_order(ax) if id(a) in need]
+        boxes = [ax.bbox for ax in self.figure.axes] + fronts
+        for text in self.figure.texts:
+            if not text.get_visible():
+                continue
+            if _changed(text):
+                extents.pop(id(text), None)
+                need.add(id(text))
+            box = extent(text)
+            if box is None or any(b is None or b.overlaps(box) for b in boxes):
+                return None
+        return need
+
+    def draw_changed(self) -> None:
+        """Send the picture after an update: a blit when it equals a full draw, else a full draw.
+
+        An artist that changed for the first time, or that a front artist now touches from
+        below, joins the front (one full draw); after that its changes are blitted.
+        """
+        if self._background is None or not self._blit_possible() or self._state() != self._key:
+            self.draw()  # the first picture, or one a blit cannot make
+            return
+        need = self._needed_in_front()
+        if need is None:
+            self._front = set()
+            self.draw()
+            return
+        if need != self._front:
+            self._front = need
+            self.draw()
+            return
+        self._png_is_old = True
+        self.restore_region(self._background)
+        self._paint(self._front_in_order())
+        self.last_draw = "blit"
+        self._settle()
+        self.manager.refresh_all()
+
+    def handle_draw(self, event: dict) -> None:
+        """The browser asks for a picture (after ``draw_idle``): send only what changed."""
+        self.draw_changed()
+
+    # ----------------------------------------------------------------------------------------
+    # the picture sent to the browser
+    # ----------------------------------------------------------------------------------------
+
+    def get_diff_image(self) -> bytes | None:
+        """The next picture as a PNG at zlib level :data:`PNG_LEVEL`: the whole picture, or
+        (ipympl's ``diff`` mode) only the pixels changed since the last one, the rest left
+        transparent; None when nothing new was drawn."""
+        if not self._png_is_old:
+            return None
+        rgba = np.asarray(self.get_renderer().buffer_rgba())
+        words = rgba.view(np.uint32)[..., 0]
+        whole = (
+            self._force_full
+            or words.shape != self._last_buff.shape
+            or bool(np.any(rgba[..., 3] != 255))
+        )
+        if whole:
+            self.set_image_mode("full")
+            picture = words
+        else:
+            self.set_image_mode("diff")
+            picture = np.where(words != self._last_buff, words, np.uint32(0))
+        self._last_buff = words.copy()
+        self._force_full = False
+        self._png_is_old = False
+        image = Image.fromarray(
+            np.ascontiguousarray(picture).view(np.uint8).reshape(*picture.shape, 4)
+        )
+        with BytesIO() as out:
+            image.save(out, format="png", compress_level=PNG_LEVEL)
+            return out.getvalue()
