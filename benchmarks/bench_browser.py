@@ -10,6 +10,9 @@ reported against 120 ms and 250 ms, and the median of each lesson beside them.
 ``MOTIONLIB_VIZ=static python3 course.py bench browser`` measures the inline-PNG explorers (the
 way every explorer drew before the live canvases) for comparison. ``--quick`` measures Lesson 1
 only. Without Chromium the benchmark reports that and measures nothing.
+
+``python -m benchmarks.bench_browser`` measures, with no browser, what one slider step costs in
+the kernel with ipympl's plain canvas and with motionlib's (:func:`kernel_step_costs`).
 """
 
 from __future__ import annotations
@@ -143,13 +146,15 @@ EXPLORERS = [
 ]
 
 
-def kernel_step_costs(plain: bool = False, repeats: int = 5) -> dict[str, float]:
-    """Seconds one slider step costs in the kernel, best of ``repeats``, for every slider.
+def kernel_step_costs(repeats: int = 5) -> dict[str, tuple[float, float]]:
+    """Seconds one slider step costs in the kernel, best of ``repeats``, for every slider:
+    ``(before, now)``.
 
     A step is: set the slider one step on (``refresh`` runs ``update`` and draws), then what
     the browser's request for a picture makes the kernel do, until the PNG is ready to send.
-    ``plain``: as before the fast canvas (ipympl's ``Canvas``, ``draw_idle``, then a full draw
-    and the PNG at zlib's default level); otherwise :class:`motionlib.viz._blit.LiveCanvas`.
+    *before*: ipympl's plain ``Canvas`` (``draw_idle``, then a full draw and a PNG at zlib's
+    default level); *now*: :class:`motionlib.viz._blit.LiveCanvas`. Each explorer is built
+    once with each canvas and their steps alternate, so that a busy machine slows both alike.
     The browser is taken as present (no data-URL copy of each picture is encoded).
     """
     import importlib
@@ -157,58 +162,56 @@ def kernel_step_costs(plain: bool = False, repeats: int = 5) -> dict[str, float]
     from unittest import mock
 
     import matplotlib.pyplot as plt
-    from IPython.display import display  # noqa: F401  (the explorers display their panel)
 
     os.environ["MOTIONLIB_VIZ"] = "live"
     from ipympl.backend_nbagg import Canvas
 
     from motionlib.viz import _blit
 
-    patches = [mock.patch("IPython.display.display", lambda *a, **k: None)]
-    if plain:
-        patches.append(mock.patch.object(_blit, "LiveCanvas", Canvas))
-    costs: dict[str, float] = {}
-    for patch in patches:
-        patch.start()
-    try:
-        for module, name, args in EXPLORERS:
+    def build(module: str, name: str, args: tuple, plain: bool):
+        with mock.patch.object(_blit, "LiveCanvas", Canvas if plain else _blit.LiveCanvas):
             panel = getattr(importlib.import_module(f"motionlib.viz.{module}"), name)(*args)
-            canvas = panel.figure.canvas
-            canvas.syncing_data_url = False
-            for control in panel.kwargs_widgets:
+        panel.figure.canvas.syncing_data_url = False
+        return panel
+
+    def step(panel, index: int, value, plain: bool) -> float:
+        began = time.perf_counter()
+        panel.kwargs_widgets[index].value = value
+        if plain:
+            panel.figure.canvas.handle_draw({})
+        return time.perf_counter() - began
+
+    costs: dict[str, tuple[float, float]] = {}
+    with mock.patch("IPython.display.display", lambda *a, **k: None):
+        for module, name, args in EXPLORERS:
+            panels = {
+                True: build(module, name, args, True),
+                False: build(module, name, args, False),
+            }
+            for index, control in enumerate(panels[True].kwargs_widgets):
                 if not hasattr(control, "step"):
                     continue
                 start = control.value
-                best = float("inf")
+                up = start + control.step
+                other = up if up <= control.max else start - control.step
+                best = {True: float("inf"), False: float("inf")}
                 for k in range(repeats + 1):
-                    up = start + control.step if start + control.step <= control.max else None
-                    value = (
-                        (up if up is not None else start - control.step) if k % 2 == 0 else start
-                    )
-                    began = time.perf_counter()
-                    control.value = value
-                    if plain:
-                        canvas.handle_draw({})
-                    elapsed = time.perf_counter() - began
-                    if k:  # the first step may widen a front layer (one full draw)
-                        best = min(best, elapsed)
-                costs[f"{name}{args}: {control.description}"] = best
+                    value = other if k % 2 == 0 else start
+                    for plain in (True, False):
+                        elapsed = step(panels[plain], index, value, plain)
+                        if k:  # the first step may widen a front (one full draw)
+                            best[plain] = min(best[plain], elapsed)
+                costs[f"{name}{args}: {control.description}"] = (best[True], best[False])
             plt.close("all")
-    finally:
-        for patch in patches:
-            patch.stop()
     return costs
 
 
 if __name__ == "__main__":
-    import argparse
-
-    parser = argparse.ArgumentParser(description="in-kernel cost of a slider step")
-    parser.add_argument("--plain", action="store_true", help="ipympl's canvas, as before")
-    options = parser.parse_args()
-    every = kernel_step_costs(plain=options.plain)
-    for label, seconds in every.items():
-        print(f"{seconds * 1e3:8.1f} ms  {label}")
-    values = sorted(every.values())
-    print(f"{len(values)} sliders: median {statistics.median(values) * 1e3:.1f} ms, "
-          f"p90 {percentile(values, 0.9) * 1e3:.1f} ms")  # fmt: skip
+    every = kernel_step_costs()
+    print("  before      now   slider")
+    for label, (before, now) in every.items():
+        print(f"{before * 1e3:6.1f} ms {now * 1e3:6.1f} ms  {label}")
+    for i, title in ((0, "before"), (1, "now")):
+        values = [pair[i] for pair in every.values()]
+        print(f"{title}: {len(values)} sliders, median {statistics.median(values) * 1e3:.1f} ms, "
+              f"p90 {percentile(values, 0.9) * 1e3:.1f} ms")  # fmt: skip

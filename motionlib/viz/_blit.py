@@ -5,16 +5,19 @@ again re-renders everything else too (tick labels, legends, titles: most of the 
 ipympl then sends the picture as a PNG compressed at zlib's default level. :class:`LiveCanvas`
 (an ipympl ``Canvas``) does less, with the same picture as a result:
 
-- **Layers.** For each 2-D axes its artists are taken in the order ``Axes.draw`` paints them
-  (stable sort by ``zorder``). The *front* layer starts at the first artist an update has changed
-  (found by its ``stale`` flag) and holds every artist painted after it; everything before it,
-  and everything outside the axes, is the *background*. A full draw paints the background, keeps
-  a copy of it (``copy_from_bbox``) and then paints the front layers on top, which is exactly the
-  order ``Figure.draw`` uses, so the picture is the full draw's.
+- **Front and background.** Artists an update changed (found by their ``stale`` flag, or a
+  part's: a legend's text) form the *front*; so does every artist painted after (above) a front
+  artist of its axes, in ``Axes.draw``'s order (stable sort by ``zorder``), wherever the two may
+  share pixels (padded extents overlap; a plain line is tested along its path), and a legend at
+  ``loc="best"`` (it moves with the data). Everything else is the *background*. A full draw
+  paints the background with the front left out (``set_animated``), keeps a copy of it
+  (``copy_from_bbox``), then paints the front in paint order: the full draw's picture, since no
+  background artist above a front one touches it.
 - **Blit.** :meth:`LiveCanvas.draw_changed` restores the kept background and paints only the
-  front layers, when that gives the full draw's picture: only artists of front layers changed,
-  no limits, size, resolution or set of artists changed, no 3-D axes, images or layout engine
-  involved, and the axes do not overlap. Otherwise it draws the full figure (and re-partitions).
+  front, when that gives the full draw's picture: no limits, size, resolution, axes position or
+  set of artists changed, no 3-D axes, images or layout engine, no overlapping axes, figure texts
+  clear of the axes. An artist new to the front widens it (one full draw); otherwise (limits, a
+  3-D view) the figure is drawn in full.
 - **Fast PNG.** Pictures (full or, as ipympl does, the difference to the last one) are encoded
   with zlib level 1 (PIL ``compress_level=1``): several times faster than the default level for
   a somewhat larger image, which a local browser receives at once.
