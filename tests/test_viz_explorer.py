@@ -509,3 +509,15 @@ def test_a_slider_step_sends_its_picture_without_a_browser_round_trip(live):
     assert len(sent) == 1 and events.count("draw") == 1
     canvas.handle_draw({"type": "draw"})
     assert len(sent) == 2
+
+
+def test_an_explorer_sends_no_picture_before_the_browser_asks(live, monkeypatch):
+    """The first picture waits for the browser's request (after it shows the canvas): one sent
+    while the widget is being built left the canvas blank (0 x 0) in JupyterLab."""
+    canvas_class = type(_explorer._live_figure(1, 1).canvas)
+    sent = []
+    monkeypatch.setattr(canvas_class, "send_binary", lambda self, data: sent.append(data))
+    panel = l1.catmull_rom_explorer()
+    assert sent == []
+    panel.figure.canvas.handle_draw({"type": "draw"})
+    assert len(sent) == 1

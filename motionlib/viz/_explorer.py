@@ -324,7 +324,7 @@ def explorer(
     update, draggables = _setup_result(setup(fig))
     _continuous(controls, continuous)
     panel = LivePanel(fig, update, controls, draggables)
-    panel.refresh()
+    panel.refresh(at_once=False)  # the browser asks for the first picture once it shows it
     display(panel.widget)
     return panel
 
@@ -346,6 +346,6 @@ def live_explore(
             draw(**values)
 
     panel = LivePanel(fig, update, controls, [Draggable(p) for p in drag_points])
-    panel.refresh()
+    panel.refresh(at_once=False)  # the browser asks for the first picture once it shows it
     display(panel.widget)
     return panel
