@@ -10,6 +10,9 @@ reported against 120 ms and 250 ms, and the median of each lesson beside them.
 ``MOTIONLIB_VIZ=static python3 course.py bench browser`` measures the inline-PNG explorers (the
 way every explorer drew before the live canvases) for comparison. ``--quick`` measures Lesson 1
 only. Without Chromium the benchmark reports that and measures nothing.
+
+``python -m benchmarks.bench_browser`` measures, with no browser, what one slider step costs in
+the kernel with ipympl's plain canvas and with motionlib's (:func:`kernel_step_costs`).
 """
 
 from __future__ import annotations
@@ -106,3 +109,109 @@ def run(quick: bool = False) -> list[Result]:
             )
         )
     return results
+
+
+# --------------------------------------------------------------------------------------------
+# In the kernel: what one slider step costs there (no browser)
+# --------------------------------------------------------------------------------------------
+
+#: Every live explorer of the lessons, as ``module.function(args)``.
+EXPLORERS = [
+    ("interpolation", "curve_explorer", ("bezier",)),
+    ("interpolation", "curve_explorer", ("polyline",)),
+    ("interpolation", "hermite_explorer", ()),
+    ("interpolation", "de_casteljau_explorer", ()),
+    ("interpolation", "catmull_rom_explorer", ()),
+    ("interpolation", "kochanek_bartels_explorer", ()),
+    ("interpolation", "blended_parabolas_explorer", ()),
+    ("interpolation", "bspline_explorer", ()),
+    ("interpolation", "nurbs_explorer", ()),
+    ("arclength", "table_explorer", ()),
+    ("arclength", "tolerance_explorer", ()),
+    ("arclength", "inverse_explorer", ()),
+    ("rotation", "euler_explorer", ()),
+    ("rotation", "quaternion_explorer", ()),
+    ("rotation", "flight_explorer", ()),
+    ("paths", "frame_explorer", ()),
+    ("paths", "banking_explorer", ()),
+    ("paths", "flight_explorer", ()),
+    ("paths", "smoothing_explorer", ()),
+    ("paths", "path_editor", ()),
+    ("easing", "cubic_explorer", ()),
+    ("easing", "sinusoidal_pieces_explorer", ()),
+    ("easing", "constant_acceleration_explorer", ()),
+    ("easing", "ease_explorer", ()),
+    ("easing", "velocity_explorer", ()),
+    ("easing", "position_time_explorer", ()),
+]
+
+
+def kernel_step_costs(repeats: int = 5) -> dict[str, tuple[float, float]]:
+    """Seconds one slider step costs in the kernel, best of ``repeats``, for every slider:
+    ``(before, now)``.
+
+    A step is: set the slider one step on (``refresh`` runs ``update`` and draws), then what
+    the browser's request for a picture makes the kernel do, until the PNG is ready to send.
+    *before*: ipympl's plain ``Canvas`` (``draw_idle``, then a full draw and a PNG at zlib's
+    default level); *now*: :class:`motionlib.viz._blit.LiveCanvas`. Each explorer is built
+    once with each canvas and their steps alternate, so that a busy machine slows both alike.
+    The browser is taken as present (no data-URL copy of each picture is encoded).
+    """
+    import importlib
+    import time
+    from unittest import mock
+
+    import matplotlib.pyplot as plt
+
+    os.environ["MOTIONLIB_VIZ"] = "live"
+    from ipympl.backend_nbagg import Canvas
+
+    from motionlib.viz import _blit
+
+    def build(module: str, name: str, args: tuple, plain: bool):
+        with mock.patch.object(_blit, "LiveCanvas", Canvas if plain else _blit.LiveCanvas):
+            panel = getattr(importlib.import_module(f"motionlib.viz.{module}"), name)(*args)
+        panel.figure.canvas.syncing_data_url = False
+        return panel
+
+    def step(panel, index: int, value, plain: bool) -> float:
+        began = time.perf_counter()
+        panel.kwargs_widgets[index].value = value
+        if plain:
+            panel.figure.canvas.handle_draw({})
+        return time.perf_counter() - began
+
+    costs: dict[str, tuple[float, float]] = {}
+    with mock.patch("IPython.display.display", lambda *a, **k: None):
+        for module, name, args in EXPLORERS:
+            panels = {
+                True: build(module, name, args, True),
+                False: build(module, name, args, False),
+            }
+            for index, control in enumerate(panels[True].kwargs_widgets):
+                if not hasattr(control, "step"):
+                    continue
+                start = control.value
+                up = start + control.step
+                other = up if up <= control.max else start - control.step
+                best = {True: float("inf"), False: float("inf")}
+                for k in range(repeats + 1):
+                    value = other if k % 2 == 0 else start
+                    for plain in (True, False):
+                        elapsed = step(panels[plain], index, value, plain)
+                        if k:  # the first step may widen a front (one full draw)
+                            best[plain] = min(best[plain], elapsed)
+                costs[f"{name}{args}: {control.description}"] = (best[True], best[False])
+            plt.close("all")
+    return costs
+
+
+if __name__ == "__main__":
+    every = kernel_step_costs()
+    print("  before      now   slider")
+    for label, (before, now) in every.items():
+        print(f"{before * 1e3:6.1f} ms {now * 1e3:6.1f} ms  {label}")
+    for i, title in ((0, "before"), (1, "now")):
+        values = [pair[i] for pair in every.values()]
+        print(f"{title}: {len(values)} sliders, median {statistics.median(values) * 1e3:.1f} ms, "
+              f"p90 {percentile(values, 0.9) * 1e3:.1f} ms")  # fmt: skip
