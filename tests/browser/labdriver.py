@@ -175,6 +175,8 @@ PICTURE_CLOCK = """
       return original.apply(this, args);
     };
   }
+  // The moment a key press reaches the page (Playwright's own work before it is not ours).
+  document.addEventListener('keydown', () => { window.__mlKeyDown = performance.now(); }, true);
   new MutationObserver((records) => {
     const now = performance.now();
     for (const record of records) {
@@ -243,8 +245,8 @@ def wait_live_canvas(panel, timeout: float = 30) -> None:
 
 
 def press_and_time(page: Page, panel, slider: int, timeout: float = 20) -> tuple[float, str]:
-    """Press an arrow key on slider ``slider`` of ``panel``; the page time from just before the
-    press to the next new picture in the panel (ms), and the readout after the press.
+    """Press an arrow key on slider ``slider`` of ``panel``; the page time from the keydown event
+    to the next new picture in the panel (ms), and the readout after the press.
 
     ArrowRight, or ArrowLeft when the slider is at its maximum. Raises when no picture comes.
     """
@@ -254,11 +256,16 @@ def press_and_time(page: Page, panel, slider: int, timeout: float = 20) -> tuple
     at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
     start = page.evaluate("performance.now()")
     handle.press("ArrowLeft" if at_max else "ArrowRight")
+    # Timed from the keydown event in the page (stamped by the picture clock), not from the
+    # moment Playwright was asked to press, which adds its own checks and a round trip.
+    pressed = page.evaluate("window.__mlKeyDown || 0")
+    if pressed < start:
+        pressed = start
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         drawn = picture_time(panel)
-        if drawn > start:
-            return drawn - start, panel.locator(".widget-readout").nth(slider).inner_text()
+        if drawn > pressed:
+            return drawn - pressed, panel.locator(".widget-readout").nth(slider).inner_text()
         page.wait_for_timeout(5)
     errors = panel.locator(".motionlib-error").all_inner_texts()
     raise AssertionError(f"no new picture within {timeout} s of the key press {errors}")
