@@ -9,7 +9,7 @@ import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from _viztools import pixels
+from _viztools import other_value, pixels
 from matplotlib.backend_bases import MouseEvent
 
 
@@ -66,3 +66,25 @@ def live_session(monkeypatch):
         plt.close("all")
         if matplotlib.get_backend() != backend:
             plt.switch_backend(backend)
+
+
+def check_turned_view_survives_every_control(panel):
+    """Turn the panel's 3-D view with the mouse, then move every control: the view stays."""
+    fig = panel.figure
+    ax = next(a for a in fig.axes if a.name == "3d")
+    before = (ax.elev, ax.azim)
+    view = turn_view(fig, ax)
+    assert view != before, "a drag turns the view"
+    for control in panel.kwargs_widgets:
+        control.value = other_value(control)
+        assert panel.error is None, panel.error
+        assert ax in fig.axes and (ax.elev, ax.azim) == view, control.description
+
+
+def check_live_is_the_fresh_picture(make, render=pixels):
+    """After each control moves, the live figure (``render``-ed) is the picture built afresh
+    for the same values: nothing of an earlier value lingers."""
+    panel = make()
+    for control in panel.kwargs_widgets:
+        control.value = other_value(control)
+        np.testing.assert_array_equal(render(panel.figure), fresh_picture(make, panel.kwargs))

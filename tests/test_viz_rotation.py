@@ -21,8 +21,12 @@ import ipywidgets as widgets
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from _livetools import fresh_picture, live_session, turn_view
-from _viztools import frame_count, other_value
+from _livetools import (
+    check_live_is_the_fresh_picture,
+    check_turned_view_survives_every_control,
+    live_session,
+)
+from _viztools import frame_count
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from scipy.spatial.transform import Rotation
 
@@ -424,26 +428,13 @@ def live(monkeypatch):
 
 @pytest.mark.parametrize("name", LIVE)
 def test_live_3d_view_turned_with_the_mouse_stays_turned_when_a_control_moves(live, name):
-    panel = LIVE[name]()
-    fig = panel.figure
-    ax = next(a for a in fig.axes if a.name == "3d")
-    before = (ax.elev, ax.azim)
-    view = turn_view(fig, ax)
-    assert view != before, "a drag turns the view"
-    for control in panel.kwargs_widgets:
-        control.value = other_value(control)
-        assert panel.error is None, panel.error
-        assert ax in fig.axes and (ax.elev, ax.azim) == view, control.description
+    check_turned_view_survives_every_control(LIVE[name]())
 
 
 @pytest.mark.parametrize("name", LIVE)
 def test_live_picture_after_each_control_is_the_one_built_fresh_for_those_values(live, name):
     """In place or rebuilt, the picture is the same: nothing of an earlier value lingers."""
-    panel = LIVE[name]()
-    for control in panel.kwargs_widgets:
-        control.value = other_value(control)
-        live_picture = rendered(panel.figure)
-        np.testing.assert_array_equal(live_picture, fresh_picture(LIVE[name], panel.kwargs))
+    check_live_is_the_fresh_picture(LIVE[name], rendered)
 
 
 def test_live_euler_explorer_turns_the_airplane_and_the_gimbal_axes(live):
