@@ -34,13 +34,23 @@ def pytest_ignore_collect(collection_path, config):
 
 def pytest_collection_modifyitems(config, items):
     """Files with slow or browser tests run first (in their own order), so that a parallel run
-    (pytest-xdist, whole files per worker) does not end with one worker on a long file."""
+    (pytest-xdist) does not end with one worker on a long file; with ``--dist loadgroup`` each
+    file goes to one worker whole (a notebook's cells share one kernel, a browser file one
+    JupyterLab), but each case of a slow parametrized test may go to any worker."""
     heavy = {
         item.path
         for item in items
         if item.get_closest_marker("slow") or "browser" in item.path.parts
     }
     items.sort(key=lambda item: item.path not in heavy)
+    if getattr(config.option, "loadgroup", False):  # pytest-xdist --dist loadgroup, in workers too
+        # Whole files per worker, except the cases of a slow parametrized test (validate's five
+        # sets, say), each a unit of its own so that the workers share them.
+        for item in items:
+            if item.get_closest_marker("xdist_group"):
+                continue
+            alone = item.get_closest_marker("slow") and hasattr(item, "callspec")
+            item.add_marker(pytest.mark.xdist_group(item.nodeid if alone else str(item.path)))
 
 
 @pytest.fixture(autouse=True)

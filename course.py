@@ -114,7 +114,8 @@ def lab() -> int:
 
 def parallel(args: list[str]) -> list[str]:
     """pytest-xdist options: one worker per core (at most 4), whole files to a worker (a
-    notebook's cells share one kernel, a browser file one JupyterLab); none if ARGS choose."""
+    notebook's cells share one kernel, a browser file one JupyterLab) but the cases of a slow
+    parametrized test spread (see conftest.py); none if ARGS choose."""
     chosen = any(
         a in ("-n", "--numprocesses", "no:xdist") or a.startswith(("-n", "--numprocesses="))
         for a in args
@@ -122,7 +123,7 @@ def parallel(args: list[str]) -> list[str]:
     cores = os.cpu_count() or 1
     if chosen or cores < 2:
         return []
-    return ["-n", str(min(cores, 4)), "--dist", "loadfile"]
+    return ["-n", str(min(cores, 4)), "--dist", "loadgroup"]
 
 
 def test(args: list[str]) -> int:

@@ -1,7 +1,7 @@
 """The ``motionlib`` command: release, validate and grade exercise sets.
 
     motionlib release    [--solutions DIR] [--out DIR] [--bundle ZIP] [--check]
-    motionlib validate   [--solutions DIR] [--jobs N] [--seeds N]
+    motionlib validate   [--solutions DIR] [--jobs N] [--seeds N] [--set NN_topic ...]
     motionlib grade      SUBMISSION... --out DIR [--roster CSV] [--solutions DIR] [--jobs N]
                          [--timeout S] [--seed S]
     motionlib gradescope [--set NN_topic] [--out ZIP_OR_DIR] [--solutions DIR] [--seed S]
@@ -91,6 +91,10 @@ def _parser() -> argparse.ArgumentParser:
     validate.add_argument(
         "--seeds", type=_positive(int), default=500,
         help="student ids the reference is graded under, in process (500)",
+    )  # fmt: skip
+    validate.add_argument(
+        "--set", dest="sets", action="append", metavar="NN_topic",
+        help="validate only this set (repeat for more); default every set",
     )  # fmt: skip
     _add_limits(validate)
 
@@ -235,7 +239,9 @@ def _grade(args: argparse.Namespace) -> int:
 def _validate(args: argparse.Namespace) -> int:
     from .grading.validate import validate
 
-    report = validate(args.solutions, _limits(args), args.jobs, args.sandbox, args.seeds)
+    report = validate(
+        args.solutions, _limits(args), args.jobs, args.sandbox, args.seeds, only=args.sets
+    )
     print(report.text())
     if not report.ok:
         return _fail("validate", "the exercise sets are not sound (the problems are listed above)")

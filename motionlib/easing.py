@@ -499,6 +499,15 @@ class DistanceTime(_Keyed):
                 "distances must increase from the first key to the last; all are "
                 f"{self.distances[0]:g}, so the object would never move."
             )
+        # A rise within the distances' own rounding (or below the smallest normal float) is not
+        # a motion: normalizing by it overflows and the ease loses its ends.
+        noise = max(64 * np.finfo(float).eps * float(np.max(np.abs(self.distances))),
+                    np.finfo(float).tiny)  # fmt: skip
+        if self.total <= noise:
+            raise ValueError(
+                "distances must increase from the first key to the last by more than their "
+                f"rounding; they rise by only {self.total:g} (from {self.distances[0]:g})."
+            )
         self.start = float(self.distances[0])
         self.duration = float(self.times[-1] - self.times[0])
         h = np.diff(self.times)

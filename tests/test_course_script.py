@@ -49,8 +49,8 @@ def test_later_use_only_checks(course, capsys):
 @pytest.mark.parametrize(
     ("cores", "args", "added"),
     [
-        (2, [], ["-n", "2", "--dist", "loadfile"]),
-        (16, ["-m", "not browser"], ["-n", "4", "--dist", "loadfile"]),
+        (2, [], ["-n", "2", "--dist", "loadgroup"]),
+        (16, ["-m", "not browser"], ["-n", "4", "--dist", "loadgroup"]),
         (1, [], []),
         (2, ["-n", "0", "tests/test_easing.py"], []),
         (2, ["-n3"], []),

@@ -5,7 +5,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 from scipy.interpolate import PchipInterpolator
@@ -281,11 +281,13 @@ def test_distance_time_matches_pchip():
     start=st.floats(-100, 100),
     offset=st.floats(-50, 50),
 )
+@example(steps=[1.0, 2.0], rises=[0.0, 5e-324, 0, 0, 0, 0, 0, 0], start=0.0, offset=0.0)
 def test_distance_time_is_pchip_and_monotone_on_random_keys(steps, rises, start, offset):
     times = start + np.concatenate([[0.0], np.cumsum(steps)])
     distances = offset + np.concatenate([[0.0], np.cumsum(rises[: len(steps)])])
-    if distances[-1] == distances[0]:
-        with pytest.raises(ValueError, match="must increase"):
+    rise = distances[-1] - distances[0]
+    if rise <= max(64 * np.finfo(float).eps * np.max(np.abs(distances)), np.finfo(float).tiny):
+        with pytest.raises(ValueError, match="must increase"):  # no motion, or rounding only
             easing.DistanceTime(times, distances)
         return
     e = easing.DistanceTime(times, distances)
@@ -350,3 +352,12 @@ def test_user_timing_is_validated():
         e.position(11)
     with pytest.raises(ValueError, match="order must be 0, 1 or 2"):
         e.position(5, order=3)
+
+
+@pytest.mark.parametrize(
+    "distances", [[0.0, 0.0, 5e-324], [1e6, 1e6, 1e6 + 1e-9], [-3.0, -3.0, -3.0 + 1e-14]]
+)
+def test_distance_time_refuses_a_rise_within_rounding(distances):
+    """A total rise of a subnormal float or of rounding noise gave an ease that never reached 1."""
+    with pytest.raises(ValueError, match="more than their rounding"):
+        easing.DistanceTime([0.0, 1.0, 3.0], distances)

@@ -237,12 +237,15 @@ def test_an_instructor_who_is_not_root_gets_the_same_jail_and_the_same_grades(gr
     with system_python() as python:
         work = open_folder("motionlib-nobody-", owner=NOBODY)
         try:
+            # nobody's own copies: the checkout may sit in a folder only its owner may enter
+            corpus = shutil.copytree(CORPUS, work / CORPUS.name)
+            solutions = shutil.copytree(DEMO, work / "solutions")
             env = {"PATH": "/usr/bin:/bin", "HOME": str(work), "LANG": "C.UTF-8"}
             env["MOTIONLIB_TEST_SECRET"] = SECRET
             command = [
-                python, "-m", "motionlib.cli", "grade", str(CORPUS),
-                str(CORPUS / "invalid_json.txt"), "--out", str(work / "out"),
-                "--solutions", str(DEMO), "--timeout", "2", "--notebook-timeout", "60",
+                python, "-m", "motionlib.cli", "grade", str(corpus),
+                str(corpus / "invalid_json.txt"), "--out", str(work / "out"),
+                "--solutions", str(solutions), "--timeout", "2", "--notebook-timeout", "60",
                 "--seed", "7", "--jobs", "2",
             ]  # fmt: skip
             done = subprocess.run(

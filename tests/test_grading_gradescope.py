@@ -14,6 +14,7 @@ import tempfile
 import zipfile
 from pathlib import Path
 
+import _systempython
 import pytest
 
 from motionlib.grading.gradescope import bundle_bytes
@@ -161,17 +162,9 @@ uid = os.getuid()
 
 @pytest.fixture(scope="module")
 def system_python():
-    """A Python that an unprivileged uid can run (/root is private here): the system
-    interpreter, reusing the venv's packages, in a folder anyone may enter."""
-    folder = Path(tempfile.mkdtemp(prefix="motionlib-py-"))
-    os.chmod(folder, 0o755)
-    subprocess.run(["/usr/bin/python3.11", "-m", "venv", "--without-pip", str(folder)], check=True)
-    site = Path(sys.prefix) / "lib" / "python3.11" / "site-packages"
-    (folder / "lib" / "python3.11" / "site-packages" / "course-venv.pth").write_text(
-        f"import site; site.addsitedir({str(site)!r})\n"
-    )
-    yield str(folder / "bin" / "python")
-    shutil.rmtree(folder, ignore_errors=True)
+    """A Python that an unprivileged uid can run (see tests/_systempython.py)."""
+    with _systempython.system_python() as python:
+        yield python
 
 
 def test_uid_sandbox_without_namespaces_cannot_read_the_solutions(bundle, request, system_python):

@@ -256,11 +256,27 @@ def test_validate_command_exit_status(broken):
     assert good.returncode == 0 and "00_demo: sound" in good.stdout, good.stdout + good.stderr
 
 
+COURSE_SOLUTIONS = Path(__file__).resolve().parent.parent / "solutions"
+COURSE_SETS = sorted(p.stem for p in COURSE_SOLUTIONS.glob("[0-9][0-9]_*.ipynb"))
+
+
 @pytest.mark.slow
-def test_the_course_exercise_sets_are_sound():
-    root = Path(__file__).resolve().parent.parent
-    report = validate(root / "solutions")
+@pytest.mark.parametrize("name", COURSE_SETS)
+def test_the_course_exercise_sets_are_sound(name):
+    """One set per test, so that a parallel run spreads the five over its workers."""
+    report = validate(COURSE_SOLUTIONS, only=[name])
+    assert [s.name for s in report.sets] == [name]
     assert report.ok, report.text()
+
+
+def test_the_course_has_its_five_exercise_sets():
+    assert len(COURSE_SETS) == 5, COURSE_SETS
+
+
+def test_validate_only_some_sets_names_an_unknown_one(tmp_path):
+    report = validate(DEMO, FAST, only=["00_demo", "07_missing"])
+    assert not report.ok and "no exercise set 07_missing" in report.text()
+    assert "00_demo" in report.text()
 
 
 LIBRARY = """

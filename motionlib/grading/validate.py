@@ -31,7 +31,7 @@ from __future__ import annotations
 import inspect
 import json
 import textwrap
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -408,12 +408,23 @@ def validate(
     jobs: int = 2,
     sandbox_mode: str = "auto",
     seeds: int = SEEDS,
+    only: Sequence[str] | None = None,
 ) -> Report:
-    """Validate every exercise set in ``solutions`` (see the module docstring)."""
+    """Validate every exercise set in ``solutions`` (see the module docstring).
+
+    ``only``: the names of the sets to validate (e.g. ``["04_path_following"]``); a name that
+    is not a set of ``solutions`` is a problem of the report, not a silent skip.
+    """
     try:
         sets = load_sets(solutions)
     except NotebookError as exc:
         return Report([], str(exc))
+    if only is not None:
+        unknown = sorted(set(only) - set(sets))
+        if unknown:
+            return Report([], f"no exercise set {', '.join(unknown)} in {solutions}; "
+                              f"the sets are {', '.join(sets) or 'none'}")  # fmt: skip
+        sets = {name: s for name, s in sets.items() if name in only}
     limits = limits or Limits()
     submissions = []
     for name, exercise_set in sets.items():
