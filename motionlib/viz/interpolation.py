@@ -549,6 +549,19 @@ def _make(kind: str, points: FloatArray, options: dict[str, Any]):
     return curves.NURBS(points, weights, **options)
 
 
+def _picker(base: FloatArray, sliders: dict[str, Any]) -> Callable[[int], None]:
+    """What a press on point ``i`` does in an explorer whose ``dx``, ``dy`` sliders move the
+    ``point`` slider's point off ``base``: the offsets so far stay with the point they moved
+    (written into ``base``), and the picked point becomes the sliders' point, at offset 0."""
+
+    def pick(i: int) -> None:
+        base[sliders["point"].value] += (sliders["dx"].value, sliders["dy"].value)
+        sliders["dx"].value = sliders["dy"].value = 0.0
+        sliders["point"].value = i
+
+    return pick
+
+
 def curve_explorer(
     kind: str = "polyline", points: ArrayLike | None = None, **options: Any
 ) -> interactive:
@@ -579,12 +592,7 @@ def curve_explorer(
         "point": int_slider(len(points) // 2, 0, len(points) - 1, description="point"),
     }
 
-    def pick(i: int) -> None:
-        # The point picked up by the mouse becomes the slider's point; the offsets of the point
-        # the sliders moved so far stay where they put it.
-        base[sliders["point"].value] += (sliders["dx"].value, sliders["dy"].value)
-        sliders["dx"].value = sliders["dy"].value = 0.0
-        sliders["point"].value = i
+    pick = _picker(base, sliders)
 
     def setup(fig):
         ax = fig.add_subplot()
@@ -680,12 +688,7 @@ def de_casteljau_explorer(control_points: ArrayLike | None = None) -> interactiv
         "dy": float_slider(0.0, -2.0, 2.0, 0.1, "dy"),
     }
 
-    def pick(i: int) -> None:
-        # As in curve_explorer: the offsets stay with the point they moved; the picked point
-        # becomes the sliders' point.
-        base[sliders["point"].value] += (sliders["dx"].value, sliders["dy"].value)
-        sliders["dx"].value = sliders["dy"].value = 0.0
-        sliders["point"].value = i
+    pick = _picker(base, sliders)
 
     def setup(fig):
         ax = fig.add_subplot()
