@@ -137,6 +137,9 @@ def animation_html(animation: Animation, default_mode: str = "loop"):
     """A ``FuncAnimation`` as JavaScript HTML (plays without a kernel); closes its figure."""
     from IPython.display import HTML
 
+    from ._precomputed import drop_placeholder_layout
+
+    drop_placeholder_layout(animation._fig)  # each frame is drawn once, not twice
     canvas = animation._fig.canvas
     # Saving draws every frame twice (a draw_idle after each update, then the grab renders it
     # again); the grab alone is enough, so the idle redraw is switched off while saving.

@@ -86,7 +86,21 @@ def _label(control: Any, value: Any) -> str:
     return f"{value:.2f}"
 
 
+def drop_placeholder_layout(fig) -> None:
+    """Forget the placeholder layout engine ``fig.tight_layout()`` leaves behind.
+
+    ``savefig`` first draws, without rendering, any figure that has a layout engine (to place
+    it), then draws it for real: with the placeholder, which places nothing, every saved picture
+    cost two draws. A real engine (``layout="constrained"`` or ``"tight"``) is kept.
+    """
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    if isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
+        fig.set_layout_engine(None)
+
+
 def _png(fig) -> str:
+    drop_placeholder_layout(fig)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=DPI)
     return "data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
