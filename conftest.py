@@ -32,11 +32,23 @@ def pytest_ignore_collect(collection_path, config):
     return None
 
 
+def xdist_group_of(item) -> str:
+    """The unit of work pytest-xdist's ``--dist loadgroup`` hands to one worker for ``item``.
+
+    A whole file (a notebook's cells share one kernel, a browser file one JupyterLab, a module
+    fixture such as the graded corpus is computed once), except a case of a parametrized test
+    marked ``spread`` (validate's five course sets, the five lessons in JupyterLab), which is a
+    unit of its own: each case is long, and a worker that takes one pays its fixtures once more.
+    """
+    if item.get_closest_marker("spread") and hasattr(item, "callspec"):
+        return item.nodeid
+    return str(item.path)
+
+
 def pytest_collection_modifyitems(config, items):
     """Files with slow or browser tests run first (in their own order), so that a parallel run
-    (pytest-xdist) does not end with one worker on a long file; with ``--dist loadgroup`` each
-    file goes to one worker whole (a notebook's cells share one kernel, a browser file one
-    JupyterLab), but each case of a slow parametrized test may go to any worker."""
+    (pytest-xdist) does not end with one worker on a long file; with ``--dist loadgroup`` work
+    is shared out as :func:`xdist_group_of` says."""
     heavy = {
         item.path
         for item in items
@@ -44,13 +56,9 @@ def pytest_collection_modifyitems(config, items):
     }
     items.sort(key=lambda item: item.path not in heavy)
     if getattr(config.option, "loadgroup", False):  # pytest-xdist --dist loadgroup, in workers too
-        # Whole files per worker, except the cases of a slow parametrized test (validate's five
-        # sets, say), each a unit of its own so that the workers share them.
         for item in items:
-            if item.get_closest_marker("xdist_group"):
-                continue
-            alone = item.get_closest_marker("slow") and hasattr(item, "callspec")
-            item.add_marker(pytest.mark.xdist_group(item.nodeid if alone else str(item.path)))
+            if not item.get_closest_marker("xdist_group"):
+                item.add_marker(pytest.mark.xdist_group(xdist_group_of(item)))
 
 
 @pytest.fixture(autouse=True)

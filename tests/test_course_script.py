@@ -61,3 +61,28 @@ def test_later_use_only_checks(course, capsys):
 def test_the_suite_runs_one_worker_per_core_unless_told(course, monkeypatch, cores, args, added):
     monkeypatch.setattr(course.os, "cpu_count", lambda: cores)
     assert course.parallel(args) == added
+
+
+class _Item:
+    """What :func:`conftest.xdist_group_of` reads of a collected test."""
+
+    def __init__(self, path, nodeid, markers=(), parametrized=False):
+        self.path, self.nodeid, self._markers = path, nodeid, set(markers)
+        if parametrized:
+            self.callspec = object()
+
+    def get_closest_marker(self, name):
+        return name if name in self._markers else None
+
+
+def test_a_worker_gets_whole_files_but_spread_cases_alone():
+    """A slow parametrized test whose cases share a module fixture (the graded corpus) stays
+    on one worker; only ``spread`` cases are shared out (each worker would grade it anew)."""
+    from conftest import xdist_group_of
+
+    corpus = _Item("tests/test_grading_corpus.py", "c.py::t[good]", {"slow"}, parametrized=True)
+    spread = _Item("tests/test_grading_validate.py", "v.py::t[01]", {"slow", "spread"}, True)
+    unparametrized = _Item("tests/test_x.py", "x.py::t", {"spread"})
+    assert xdist_group_of(corpus) == "tests/test_grading_corpus.py"
+    assert xdist_group_of(spread) == "v.py::t[01]"
+    assert xdist_group_of(unparametrized) == "tests/test_x.py"

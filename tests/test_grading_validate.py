@@ -261,6 +261,7 @@ COURSE_SETS = sorted(p.stem for p in COURSE_SOLUTIONS.glob("[0-9][0-9]_*.ipynb")
 
 
 @pytest.mark.slow
+@pytest.mark.spread
 @pytest.mark.parametrize("name", COURSE_SETS)
 def test_the_course_exercise_sets_are_sound(name):
     """One set per test, so that a parallel run spreads the five over its workers."""

@@ -59,6 +59,7 @@ def check_3d_view_turns(page, name):
     assert panel.locator(".widget-readout").all_inner_texts() == readouts, "no slider moved"
 
 
+@pytest.mark.spread  # a worker that takes a lesson starts its own JupyterLab
 @pytest.mark.parametrize("name", LESSONS)
 def test_lesson_runs_and_every_explorer_responds(live_page, lab, name):
     page = live_page
