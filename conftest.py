@@ -45,16 +45,35 @@ def xdist_group_of(item) -> str:
     return str(item.path)
 
 
+#: The files that hold the longest units of work (the site build with its five lessons, each
+#: lesson in JupyterLab, validate of each course set at 500 seeds), started first, longest first,
+#: so that a parallel run does not end with one worker on a long unit while the others wait.
+LONGEST_FIRST = (
+    "tests/browser/test_site.py",
+    "tests/browser/test_lab.py",
+    "tests/test_grading_validate.py",
+)
+
+
+def run_order(item) -> tuple[int, int, int]:
+    """Where ``item`` goes in the run: the files of :data:`LONGEST_FIRST` first, in that order
+    and their ``spread`` cases first; then the other files with slow or browser tests; then the
+    rest (a stable sort keeps each file's own order)."""
+    path = item.path.as_posix()
+    for rank, name in enumerate(LONGEST_FIRST):
+        if path.endswith(name):
+            return (0, rank, 0 if item.get_closest_marker("spread") else 1)
+    if item.get_closest_marker("slow") or "browser" in item.path.parts:
+        return (1, 0, 0)
+    return (2, 0, 0)
+
+
 def pytest_collection_modifyitems(config, items):
-    """Files with slow or browser tests run first (in their own order), so that a parallel run
-    (pytest-xdist) does not end with one worker on a long file; with ``--dist loadgroup`` work
-    is shared out as :func:`xdist_group_of` says."""
-    heavy = {
-        item.path
-        for item in items
-        if item.get_closest_marker("slow") or "browser" in item.path.parts
-    }
-    items.sort(key=lambda item: item.path not in heavy)
+    """Longest work first (:func:`run_order`; ``course.py test`` passes xdist's
+    ``--no-loadscope-reorder``, which would otherwise start the files with the most tests
+    first and leave validate's single long cases to the end); with ``--dist loadgroup`` work is
+    shared out as :func:`xdist_group_of` says."""
+    items.sort(key=run_order)
     if getattr(config.option, "loadgroup", False):  # pytest-xdist --dist loadgroup, in workers too
         for item in items:
             if not item.get_closest_marker("xdist_group"):

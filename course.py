@@ -114,8 +114,8 @@ def lab() -> int:
 
 def parallel(args: list[str]) -> list[str]:
     """pytest-xdist options: one worker per core (at most 4), whole files to a worker (a
-    notebook's cells share one kernel, a browser file one JupyterLab) but the cases of a slow
-    parametrized test spread (see conftest.py); none if ARGS choose."""
+    notebook's cells share one kernel, a browser file one JupyterLab) but the cases of a test
+    marked ``spread`` shared out, longest work first (see conftest.py); none if ARGS choose."""
     chosen = any(
         a in ("-n", "--numprocesses", "no:xdist") or a.startswith(("-n", "--numprocesses="))
         for a in args
@@ -123,7 +123,9 @@ def parallel(args: list[str]) -> list[str]:
     cores = os.cpu_count() or 1
     if chosen or cores < 2:
         return []
-    return ["-n", str(min(cores, 4)), "--dist", "loadgroup"]
+    # --no-loadscope-reorder: keep conftest's longest-first order (xdist would start the
+    # files with the most tests first, and validate's long single cases last)
+    return ["-n", str(min(cores, 4)), "--dist", "loadgroup", "--no-loadscope-reorder"]
 
 
 def test(args: list[str]) -> int:

@@ -49,8 +49,8 @@ def test_later_use_only_checks(course, capsys):
 @pytest.mark.parametrize(
     ("cores", "args", "added"),
     [
-        (2, [], ["-n", "2", "--dist", "loadgroup"]),
-        (16, ["-m", "not browser"], ["-n", "4", "--dist", "loadgroup"]),
+        (2, [], ["-n", "2", "--dist", "loadgroup", "--no-loadscope-reorder"]),
+        (16, ["-m", "not browser"], ["-n", "4", "--dist", "loadgroup", "--no-loadscope-reorder"]),
         (1, [], []),
         (2, ["-n", "0", "tests/test_easing.py"], []),
         (2, ["-n3"], []),
@@ -64,10 +64,10 @@ def test_the_suite_runs_one_worker_per_core_unless_told(course, monkeypatch, cor
 
 
 class _Item:
-    """What :func:`conftest.xdist_group_of` reads of a collected test."""
+    """What :func:`conftest.xdist_group_of` and :func:`conftest.run_order` read of a test."""
 
     def __init__(self, path, nodeid, markers=(), parametrized=False):
-        self.path, self.nodeid, self._markers = path, nodeid, set(markers)
+        self.path, self.nodeid, self._markers = Path(path), nodeid, set(markers)
         if parametrized:
             self.callspec = object()
 
@@ -83,6 +83,20 @@ def test_a_worker_gets_whole_files_but_spread_cases_alone():
     corpus = _Item("tests/test_grading_corpus.py", "c.py::t[good]", {"slow"}, parametrized=True)
     spread = _Item("tests/test_grading_validate.py", "v.py::t[01]", {"slow", "spread"}, True)
     unparametrized = _Item("tests/test_x.py", "x.py::t", {"spread"})
-    assert xdist_group_of(corpus) == "tests/test_grading_corpus.py"
+    assert xdist_group_of(corpus) == str(Path("tests/test_grading_corpus.py"))
     assert xdist_group_of(spread) == "v.py::t[01]"
-    assert xdist_group_of(unparametrized) == "tests/test_x.py"
+    assert xdist_group_of(unparametrized) == str(Path("tests/test_x.py"))
+
+
+def test_the_longest_work_starts_first():
+    from conftest import run_order
+
+    root = Path(__file__).resolve().parents[1]
+    site = _Item(root / "tests/browser/test_site.py", "s")
+    a_set = _Item(root / "tests/test_grading_validate.py", "v[01]", {"slow", "spread"}, True)
+    validate = _Item(root / "tests/test_grading_validate.py", "v", {"slow"})
+    corpus = _Item(root / "tests/test_grading_corpus.py", "c", {"slow"})
+    browser = _Item(root / "tests/browser/test_exercise.py", "e")
+    quick = _Item(root / "tests/test_easing.py", "q")
+    tests = [quick, browser, validate, corpus, a_set, site]
+    assert sorted(tests, key=run_order) == [site, a_set, validate, browser, corpus, quick]
