@@ -162,19 +162,40 @@ def screenshot(page: Page, folder: Path, name: str) -> Path:
 EXPLORER = ".motionlib-explorer, .widget-interact"
 
 #: Run before any page script: stamp every canvas with the page time of its last drawImage /
-#: putImageData (ipympl paints a new picture so) and every <img> with the time it was added.
+#: putImageData (ipympl paints a new picture so) and every <img> with the time it was added;
+#: ``__mlNextPicture(panel, after, timeout)`` resolves with the time of the panel's first
+#: picture later than ``after`` (told by each painting, so nothing polls the page meanwhile).
 PICTURE_CLOCK = """
 (() => {
+  const waiters = new Set();
+  const tell = () => { for (const waiter of [...waiters]) waiter(); };
   for (const name of ['drawImage', 'putImageData']) {
     const original = CanvasRenderingContext2D.prototype[name];
     CanvasRenderingContext2D.prototype[name] = function (...args) {
+      const result = original.apply(this, args);
       if (this.canvas) {
         this.canvas.__mlDrawn = performance.now();
         this.canvas.__mlCount = (this.canvas.__mlCount || 0) + 1;
+        if (waiters.size) tell();
       }
-      return original.apply(this, args);
+      return result;
     };
   }
+  window.__mlPictureTime = (panel) => {
+    let t = -1;
+    for (const c of panel.querySelectorAll('canvas')) if (c.__mlDrawn > t) t = c.__mlDrawn;
+    for (const i of panel.querySelectorAll('.widget-output img')) if (i.__mlAdded > t) t = i.__mlAdded;
+    return t;
+  };
+  window.__mlNextPicture = (panel, after, timeout) => new Promise((resolve) => {
+    const check = () => {
+      const t = window.__mlPictureTime(panel);
+      if (t > after) { waiters.delete(check); clearTimeout(timer); resolve(t); }
+    };
+    const timer = setTimeout(() => { waiters.delete(check); resolve(-1); }, timeout);
+    waiters.add(check);
+    check();
+  });
   // The moment a key press reaches the page (Playwright's own work before it is not ours).
   document.addEventListener('keydown', () => { window.__mlKeyDown = performance.now(); }, true);
   new MutationObserver((records) => {
@@ -186,6 +207,7 @@ PICTURE_CLOCK = """
         for (const image of images) image.__mlAdded = now;
       }
     }
+    if (waiters.size) tell();
   }).observe(document, {childList: true, subtree: true});
 })();
 """
@@ -196,6 +218,8 @@ _PICTURE_TIME = """(panel) => {
   for (const i of panel.querySelectorAll('.widget-output img')) if (i.__mlAdded > t) t = i.__mlAdded;
   return t;
 }"""
+
+_NEXT_PICTURE = "(panel, [after, timeout]) => window.__mlNextPicture(panel, after, timeout)"
 
 _PICTURE = """(panel) => {
   let best = null;
@@ -261,12 +285,12 @@ def press_and_time(page: Page, panel, slider: int, timeout: float = 20) -> tuple
     pressed = page.evaluate("window.__mlKeyDown || 0")
     if pressed < start:
         pressed = start
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        drawn = picture_time(panel)
-        if drawn > pressed:
-            return drawn - pressed, panel.locator(".widget-readout").nth(slider).inner_text()
-        page.wait_for_timeout(5)
+    # One call that the page answers when the picture comes: polling the page every few ms
+    # kept this process, Playwright's driver and the page busy, and so slowed the kernel and
+    # the page it was timing on a two-core machine.
+    drawn = panel.evaluate(_NEXT_PICTURE, [pressed, timeout * 1000])
+    if drawn > pressed:
+        return drawn - pressed, panel.locator(".widget-readout").nth(slider).inner_text()
     errors = panel.locator(".motionlib-error").all_inner_texts()
     raise AssertionError(f"no new picture within {timeout} s of the key press {errors}")
 
