@@ -21,6 +21,7 @@ import os
 import statistics
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 from benchmarks.common import Result
@@ -41,8 +42,19 @@ def percentile(values: list[float], q: float) -> float:
     return ordered[low] + (position - low) * (ordered[high] - ordered[low])
 
 
+#: What the other processes of the machine (not this benchmark's server, kernel, browser and
+#: driver) used of its cores while the sliders were swept, as a fraction (set by ``measure``).
+OTHERS_LOAD: dict[str, float] = {}
+
+
 def measure(lessons: list[str], mode: str) -> dict[str, list[dict]]:
-    """Every slider's record (see ``labdriver.sweep_sliders``) for each lesson."""
+    """Every slider's record (see ``labdriver.sweep_sliders``) for each lesson.
+
+    Also sets :data:`OTHERS_LOAD` for each lesson: a shared machine's other work slows every
+    step here (``benchmarks/diag_latency.py`` shows the kernel waiting for a core).
+    """
+    from benchmarks.diag_latency import cpu_between, process_times
+
     if str(BROWSER_TESTS) not in sys.path:
         sys.path.insert(0, str(BROWSER_TESTS))
     import labdriver
@@ -65,7 +77,11 @@ def measure(lessons: list[str], mode: str) -> dict[str, list[dict]]:
                         labdriver.install_picture_clock(page)
                         labdriver.open_notebook(page, server.url(f"lessons/{name}"))
                         labdriver.run_all(page, timeout=240)
+                        before, began = process_times(), time.monotonic()
                         results[name] = labdriver.sweep_sliders(page)
+                        used = cpu_between(before, process_times()).get("other sessions", 0.0)
+                        cores = os.cpu_count() or 1
+                        OTHERS_LOAD[name] = used / 1e3 / ((time.monotonic() - began) * cores)
                         context.close()
                 finally:
                     browser.close()
@@ -90,6 +106,9 @@ def run(quick: bool = False) -> list[Result]:
     detail = f"{len(every)} sliders, {label}"
     if unchanged:
         detail += f", {unchanged} pictures unchanged"
+    if OTHERS_LOAD:
+        load = statistics.mean(OTHERS_LOAD.values())
+        detail += f"; other processes used {load:.0%} of the {os.cpu_count()} cores meanwhile"
     results = [
         Result("key press to picture, every slider: median", statistics.median(every),
                MEDIAN_TARGET, "seconds", detail),
@@ -105,7 +124,8 @@ def run(quick: bool = False) -> list[Result]:
                 statistics.median(times),
                 MEDIAN_TARGET,
                 "seconds",
-                f"{len(rs)} sliders; slowest {slowest['label']!r} {slowest['ms']:.0f} ms",
+                f"{len(rs)} sliders; slowest {slowest['label']!r} {slowest['ms']:.0f} ms"
+                + (f"; others {OTHERS_LOAD[name]:.0%}" if name in OTHERS_LOAD else ""),
             )
         )
     return results

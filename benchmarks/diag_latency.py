@@ -588,7 +588,9 @@ def table(rows: list[dict], title: str) -> str:
     return "\n".join(lines)
 
 
-def run(lessons: list[str], explorers: int, steps: int, out: Path | None) -> None:
+def run(
+    lessons: list[str], explorers: int, steps: int, out: Path | None, synthetic: bool = False
+) -> None:
     if str(BROWSER_TESTS) not in sys.path:
         sys.path.insert(0, str(BROWSER_TESTS))
     import labdriver
@@ -654,7 +656,11 @@ def run(lessons: list[str], explorers: int, steps: int, out: Path | None) -> Non
                                 # snapshots
                                 before = process_times()
                                 metrics = _page_metrics(cdp)
-                                page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
+                                key = "ArrowLeft" if at_max else "ArrowRight"
+                                if synthetic:
+                                    handle.dispatch_event("keydown", {"key": key, "bubbles": True})
+                                else:
+                                    page.keyboard.press(key)
                                 pressed = page.evaluate("window.__mlKeyDown")
                                 drawn = panel.evaluate(labdriver._NEXT_PICTURE, [pressed, 20_000])
                                 used = cpu_between(before, process_times())
@@ -712,9 +718,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--explorers", type=int, default=2, help="explorers per lesson (first n)")
     parser.add_argument("--steps", type=int, default=10, help="key presses per explorer")
+    parser.add_argument(
+        "--synthetic",
+        action="store_true",
+        help="press the key with a keydown event dispatched in the page (no input command)",
+    )
     parser.add_argument("--out", type=Path, default=None, help="write per-step records (JSON)")
     args = parser.parse_args(argv)
-    run(args.lessons, args.explorers, args.steps, args.out)
+    run(args.lessons, args.explorers, args.steps, args.out, args.synthetic)
     return 0
 
 
