@@ -504,22 +504,30 @@ def analyse(events: list[dict], steps: list[dict]) -> list[dict]:
         offscreen = _first(page, "offscreen", blob["t"] if blob else image_in["t"], t1)
         idle = _first(page, "ws_in", t0, t1, msg_type="status", state="idle")
         row["idle_in"] = (idle["t"] - t0) if idle else None
-        marks = [
-            t0,
-            update_out["t"],
-            ws_in and ws_in["t"],
-            dispatch and dispatch["t"],
-            comm and comm["t"],
-            refresh and refresh["t"],
-            update_done and update_done["t"],
-            png and png["t"],
-            png_done and png_done["t"],
-            big_out and big_out["t"],
-            zmq_in and zmq_in["t"],
-            image_in["t"],
-            blob and blob["t"],
-            offscreen and offscreen["t"],
-            paint["t"],
+        stamps = [
+            key,
+            update_out,
+            ws_in,
+            dispatch,
+            comm,
+            refresh,
+            update_done,
+            png,
+            png_done,
+            big_out,
+            zmq_in,
+            image_in,
+            blob,
+            offscreen,
+            paint,
+        ]
+        marks = [e and e["t"] for e in stamps]
+        # the kernel's main thread: its own CPU time over a hop (the rest is waiting for a core)
+        row["cpu_hops"] = [
+            (b["cpu"] - a["cpu"])
+            if a and b and "cpu" in a and "cpu" in b and "iopub_out" not in (a["what"], b["what"])
+            else None
+            for a, b in itertools.pairwise(stamps)
         ]
         if refresh and png_done and "cpu" in refresh:
             row["kernel_ms"] = (
@@ -544,23 +552,25 @@ def table(rows: list[dict], title: str) -> str:
     """The median of each hop over ``rows`` as a Markdown table."""
     complete = [r for r in rows if "hops" in r]
     lines = [f"### {title}: {len(complete)} steps of {len(rows)} complete", ""]
-    lines += ["| hop | median ms | p90 ms |", "|---|---:|---:|"]
+    lines += ["| hop | median ms | p90 ms | kernel CPU, median ms |", "|---|---:|---:|---:|"]
     for j, label in enumerate(HOPS):
         values = sorted(r["hops"][j] for r in complete if r["hops"][j] is not None)
         if not values:
-            lines.append(f"| {label} | - | - |")
+            lines.append(f"| {label} | - | - | |")
             continue
         p90 = values[min(len(values) - 1, int(0.9 * (len(values) - 1) + 0.5))]
-        lines.append(f"| {label} | {statistics.median(values):.1f} | {p90:.1f} |")
+        cpu = [r["cpu_hops"][j] for r in complete if r.get("cpu_hops", [None] * 99)[j] is not None]
+        cpu_text = f"{statistics.median(cpu):.1f}" if cpu else ""
+        lines.append(f"| {label} | {statistics.median(values):.1f} | {p90:.1f} | {cpu_text} |")
     totals = sorted(r["total"] for r in complete)
     if totals:
         lines.append(f"| **key -> picture (sum)** | **{statistics.median(totals):.1f}** | "
-                     f"{totals[min(len(totals) - 1, int(0.9 * (len(totals) - 1) + 0.5))]:.1f} |")  # fmt: skip
+                     f"{totals[min(len(totals) - 1, int(0.9 * (len(totals) - 1) + 0.5))]:.1f} | |")  # fmt: skip
     timed = [r["kernel_ms"] for r in complete if "kernel_ms" in r]
     if timed:
         wall, cpu, process = (_median(t[i] for t in timed) for i in range(3))
         lines.append(f"| (update + draw + PNG: wall / main-thread CPU / kernel CPU) | "
-                     f"{wall:.1f} / {cpu:.1f} / {process:.1f} | |")  # fmt: skip
+                     f"{wall:.1f} / {cpu:.1f} / {process:.1f} | | |")  # fmt: skip
     kinds = sorted({k for r in rows for k in r["step"].get("cpu", {})})
     if kinds:
         lines.append("")
@@ -570,7 +580,7 @@ def table(rows: list[dict], title: str) -> str:
         ))  # fmt: skip
         lines.append("")
     idle = _median(r["idle_in"] for r in complete)
-    lines.append(f"| (key -> kernel idle status in page) | {idle:.1f} | |")
+    lines.append(f"| (key -> kernel idle status in page) | {idle:.1f} | | |")
     lines.append("")
     lines.append(
         "per step: update frames sent {}, images received {}, draw requests {}, "
