@@ -399,6 +399,43 @@ def cpu_between(before: dict, after: dict) -> dict[str, float]:
     return used
 
 
+TRACE_CATEGORIES = ["devtools.timeline", "disabled-by-default-devtools.timeline", "v8", "blink"]
+
+
+def busiest(trace: dict, top: int = 12) -> str:
+    """The trace events that took the most time on each Chromium thread, self time summed
+    by name (a complete event's duration minus its children's)."""
+    events = trace["traceEvents"] if isinstance(trace, dict) else trace
+    names = {
+        (e["pid"], e["tid"]): e["args"]["name"]
+        for e in events
+        if e.get("ph") == "M" and e.get("name") == "thread_name"
+    }
+    spans: dict[tuple, list] = {}
+    for e in events:
+        if e.get("ph") == "X" and "dur" in e:
+            spans.setdefault((e["pid"], e["tid"]), []).append(e)
+    lines = []
+    for thread, items in spans.items():
+        items.sort(key=lambda e: (e["ts"], -e["dur"]))
+        own: dict[str, float] = {}
+        stack: list[dict] = []
+        for e in items:
+            while stack and stack[-1]["ts"] + stack[-1]["dur"] <= e["ts"]:
+                stack.pop()
+            if stack:
+                own[stack[-1]["name"]] = own.get(stack[-1]["name"], 0.0) - e["dur"]
+            own[e["name"]] = own.get(e["name"], 0.0) + e["dur"]
+            stack.append(e)
+        total = sum(own.values()) / 1e3
+        if total < 20:
+            continue
+        best = sorted(own.items(), key=lambda kv: -kv[1])[:top]
+        lines.append(f"  {names.get(thread, thread)}: {total:.0f} ms in events; "
+                     + ", ".join(f"{n} {d / 1e3:.0f}" for n, d in best))  # fmt: skip
+    return "\n".join(lines)
+
+
 def _first(events, what, after, before, **match):
     for e in events:
         if e["what"] == what and after <= e["t"] < before:
@@ -599,7 +636,12 @@ def table(rows: list[dict], title: str) -> str:
 
 
 def run(
-    lessons: list[str], explorers: int, steps: int, out: Path | None, synthetic: bool = False
+    lessons: list[str],
+    explorers: int,
+    steps: int,
+    out: Path | None,
+    synthetic: bool = False,
+    trace: Path | None = None,
 ) -> None:
     if str(BROWSER_TESTS) not in sys.path:
         sys.path.insert(0, str(BROWSER_TESTS))
@@ -639,6 +681,8 @@ def run(
                         print(f"{name}: page timers while idle: setTimeout(0) "
                               f"{probe['timeout0']:.1f} ms, rAF interval {probe['raf']:.1f} ms")  # fmt: skip
                         page.evaluate("window.__mlLog.length = 0")
+                        if trace:
+                            browser.start_tracing(page=page, categories=TRACE_CATEGORIES)
                         labdriver.settle(page, labdriver.explorers(page)[0], 0.3)
                         before = process_times()
                         time.sleep(2.0)
@@ -683,6 +727,11 @@ def run(
                                     {"explorer": p, "slider": s, "measured": ms, "cpu": used}
                                 )
                             labdriver.settle(page, panel, 0.3)
+                        if trace:
+                            trace_out = trace.with_suffix(f".{Path(name).stem}.json")
+                            trace_out.write_bytes(browser.stop_tracing())
+                            print(f"{name}: Chromium trace of the steps: {trace_out}")
+                            print(busiest(json.loads(trace_out.read_text())))
                         page_log = page.evaluate("window.__mlLog")
                         sockets = page.evaluate("window.__mlSockets")
                         context.close()
@@ -733,9 +782,12 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="press the key with a keydown event dispatched in the page (no input command)",
     )
+    parser.add_argument(
+        "--trace", type=Path, default=None, help="write a Chromium trace of the steps (JSON)"
+    )
     parser.add_argument("--out", type=Path, default=None, help="write per-step records (JSON)")
     args = parser.parse_args(argv)
-    run(args.lessons, args.explorers, args.steps, args.out, args.synthetic)
+    run(args.lessons, args.explorers, args.steps, args.out, args.synthetic, args.trace)
     return 0
 
 
