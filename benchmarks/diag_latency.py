@@ -22,7 +22,18 @@ processes are instrumented, all stamping the machine's wall clock in ms (the pag
 Each step is one arrow key on one slider (right, then left, ...), after the page and kernel
 have been quiet; events are grouped by step (from its keydown to the next). The table gives the
 median of each hop over the steps, per explorer and over all, and counts what ipywidgets and
-ipympl send per step (update messages, images, draw requests).
+ipympl send per step (update messages, images, draw requests). ``--trace PATH`` also writes a
+Chromium trace of the steps and prints what took each browser thread's time.
+
+What it showed (2026-12-17, 40 steps of the first two explorers of Lessons 1 and 3, the machine
+shared with two other sessions whose processes kept both cores busy): key to picture 160 ms
+median. The hops outside the kernel's update/draw/PNG add up to about 25 ms (the page sends
+one update per key press at once, the server relays in 1-2 ms each way, ipympl's front end
+decodes and paints in about 10 ms); the kernel's update + draw + PNG take 115 ms of wall time
+for 49 ms of its CPU: the rest of the step it waits for a core. ipywidgets sends one value per
+key (no 'slide' + 'change' pair, nothing held back), the page asks for no second picture, and
+headless Chromium's timers are not on the path (the picture is painted from the image's load
+event).
 """
 
 from __future__ import annotations
