@@ -424,8 +424,17 @@ class Run:
 # ------------------------------------------------------------------ judging
 
 
-def judge(planned: Planned, answers: list[tuple[str | None, str | None]]) -> CheckOutcome:
-    """Compare the student's answers for one check with the expected values, here."""
+def judge(
+    planned: Planned,
+    answers: list[tuple[Any, str | None]],
+    read: Callable[[Any], Any] = values.loads,
+) -> CheckOutcome:
+    """Compare the student's answers for one check with the expected values, here.
+
+    ``answers``: ``(result, error)`` per case, a result as JSON text from the kernel, which
+    ``read`` decodes (``validate`` hands over values it computed itself, with
+    ``read=values.roundtrip``: the same values without the text in between).
+    """
     check = planned.check
     passed = 0
     messages: list[str] = []
@@ -435,7 +444,7 @@ def judge(planned: Planned, answers: list[tuple[str | None, str | None]]) -> Che
     for index, (text, error) in enumerate(answers):
         found: list[str] = []
         if error is None:
-            error, detail, found = _judge_case(planned, index, text)
+            error, detail, found = _judge_case(planned, index, text, read)
             if detail and len(details) < 3:
                 details.append(detail[:MAX_MESSAGE])
         if error is None:
@@ -466,12 +475,14 @@ def judge(planned: Planned, answers: list[tuple[str | None, str | None]]) -> Che
     )
 
 
-def _judge_case(planned: Planned, index: int, text: str | None) -> tuple[str | None, str, list]:
+def _judge_case(
+    planned: Planned, index: int, text: Any, read: Callable[[Any], Any] = values.loads
+) -> tuple[str | None, str, list]:
     """``(message or None, the full message a hidden check keeps from the student, diagnoses)``."""
     if text is None:
         return "no result came back", "", []
     try:
-        got = values.loads(text)
+        got = read(text)
     except values.EncodingError as exc:
         return f"returned data the grader cannot read ({exc})", "", []
     check = planned.check

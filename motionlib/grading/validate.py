@@ -223,8 +223,9 @@ def check_seeds(exercise_set: ExerciseSet, report: SetReport, count: int = SEEDS
             lost.setdefault(("", str(exc)), []).append((ident, str(exc)))
             continue
         for planned in planned_all:
-            answers = [(values.dumps(e), None) for e in planned.expected]
-            outcome = judge(planned, answers)
+            # expected values have been through the codec once (values.roundtrip): another
+            # round trip gives a fresh copy, equal to what loads(dumps(...)) would give
+            outcome = judge(planned, [(e, None) for e in planned.expected], values.roundtrip)
             if outcome.score < outcome.points:
                 key = (planned.exercise.name, planned.check.name)
                 lost.setdefault(key, []).append((ident, outcome.summary))
