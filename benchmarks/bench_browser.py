@@ -4,7 +4,8 @@ A JupyterLab over a temporary copy of the lessons (``tests/browser/labserver.py`
 Chromium (Playwright, ``/usr/bin/chromium``): each lesson is opened and run, then every slider of
 every explorer gets one arrow-key press, and the page's own clock (``performance.now()``) times
 the press to the next painting of that explorer's picture (an ipympl canvas's ``drawImage``, or
-a new inline ``<img>``). The median and the 90th percentile over all sliders of all lessons are
+a new inline ``<img>``). JupyterLab keeps its own windowing of the notebook, as a student's
+browser does (the browser tests render every cell instead, to read them all). The median and the 90th percentile over all sliders of all lessons are
 reported against 120 ms and 250 ms, and the median of each lesson beside them.
 
 ``MOTIONLIB_VIZ=static python3 course.py bench browser`` measures the inline-PNG explorers (the
@@ -63,7 +64,10 @@ def measure(lessons: list[str], mode: str) -> dict[str, list[dict]]:
 
     results: dict[str, list[dict]] = {}
     with tempfile.TemporaryDirectory(prefix="motionlib-bench-") as base:
-        server = labserver.start(Path(base), {"MOTIONLIB_VIZ": mode} if mode else None)
+        # JupyterLab's own windowing, as a student gets it (the tests render every cell)
+        server = labserver.start(
+            Path(base), {"MOTIONLIB_VIZ": mode} if mode else None, windowing=None
+        )
         try:
             with sync_playwright() as playwright:
                 browser = playwright.chromium.launch(

@@ -63,6 +63,14 @@ def test_the_suite_runs_one_worker_per_core_unless_told(course, monkeypatch, cor
     assert course.parallel(args) == added
 
 
+def _root_conftest():
+    """The suite's own conftest.py (``import conftest`` may find tests/browser's instead)."""
+    spec = importlib.util.spec_from_file_location("root_conftest", ROOT / "conftest.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 class _Item:
     """What :func:`conftest.xdist_group_of` and :func:`conftest.run_order` read of a test."""
 
@@ -78,7 +86,7 @@ class _Item:
 def test_a_worker_gets_whole_files_but_spread_cases_alone():
     """A slow parametrized test whose cases share a module fixture (the graded corpus) stays
     on one worker; only ``spread`` cases are shared out (each worker would grade it anew)."""
-    from conftest import xdist_group_of
+    xdist_group_of = _root_conftest().xdist_group_of
 
     corpus = _Item("tests/test_grading_corpus.py", "c.py::t[good]", {"slow"}, parametrized=True)
     spread = _Item("tests/test_grading_validate.py", "v.py::t[01]", {"slow", "spread"}, True)
@@ -89,7 +97,7 @@ def test_a_worker_gets_whole_files_but_spread_cases_alone():
 
 
 def test_the_longest_work_starts_first():
-    from conftest import run_order
+    run_order = _root_conftest().run_order
 
     root = Path(__file__).resolve().parents[1]
     site = _Item(root / "tests/browser/test_site.py", "s")

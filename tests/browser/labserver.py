@@ -67,11 +67,20 @@ class Lab:
         return "\n".join(text.splitlines()[-lines:])
 
 
-def start(base: Path, extra_env: dict[str, str] | None = None) -> Lab:
+#: JupyterLab's own windowing mode (4.7): the browser skips rendering cells out of view.
+DEFAULT_WINDOWING = "contentVisibility"
+
+
+def start(
+    base: Path, extra_env: dict[str, str] | None = None, windowing: str | None = "none"
+) -> Lab:
     """A JupyterLab over a copy of ``lessons/`` and ``exercises/`` in ``base`` (an empty folder).
 
     ``extra_env`` is added to the server's (and so its kernels') environment, for instance
-    ``MOTIONLIB_VIZ=static`` to measure the inline-PNG explorers.
+    ``MOTIONLIB_VIZ=static`` to measure the inline-PNG explorers. ``windowing``: the notebook's
+    windowing mode; the tests render every cell ("none"), so that every prompt and output can
+    be read, while ``None`` keeps JupyterLab's default (:data:`DEFAULT_WINDOWING`), what a
+    student's browser does, for the latency benchmark.
     """
     root = base / "course"
     for folder in ("lessons", "exercises"):
@@ -93,11 +102,13 @@ def start(base: Path, extra_env: dict[str, str] | None = None) -> Lab:
     notifications = base / "settings" / "@jupyterlab" / "apputils-extension"
     notifications.mkdir(parents=True)
     (notifications / "notification.jupyterlab-settings").write_text('{"fetchNews": "false"}')
-    # Render every cell (JupyterLab 4 otherwise virtualizes cells outside the viewport, and their
-    # prompts and outputs are not in the page to be read).
-    notebook = base / "settings" / "@jupyterlab" / "notebook-extension"
-    notebook.mkdir(parents=True)
-    (notebook / "tracker.jupyterlab-settings").write_text('{"windowingMode": "none"}')
+    # "none" renders every cell (JupyterLab 4 otherwise virtualizes cells outside the viewport,
+    # and their prompts and outputs may not be in the page to be read).
+    if windowing is not None:
+        notebook = base / "settings" / "@jupyterlab" / "notebook-extension"
+        notebook.mkdir(parents=True)
+        settings = json.dumps({"windowingMode": windowing})
+        (notebook / "tracker.jupyterlab-settings").write_text(settings)
     port, token = _free_port(), secrets.token_hex(16)
     log = base / "jupyterlab.log"
     command = [
