@@ -153,6 +153,7 @@ def test_live_panel_reports_a_callback_error_instead_of_dying(live):
 # --------------------------------------------------------------------------------------------
 
 EXPLORERS = {
+    "l1.bernstein_explorer": l1.bernstein_explorer,
     "l1.curve_explorer": lambda: l1.curve_explorer("bezier"),
     "l1.curve_explorer-polyline": lambda: l1.curve_explorer("polyline"),
     "l1.hermite_explorer": l1.hermite_explorer,
@@ -162,13 +163,16 @@ EXPLORERS = {
     "l1.blended_parabolas_explorer": l1.blended_parabolas_explorer,
     "l1.bspline_explorer": l1.bspline_explorer,
     "l1.nurbs_explorer": l1.nurbs_explorer,
+    "l2.gauss_explorer": l2.gauss_explorer,
     "l2.table_explorer": l2.table_explorer,
     "l2.tolerance_explorer": l2.tolerance_explorer,
     "l2.inverse_explorer": l2.inverse_explorer,
     "l3.euler_explorer": l3.euler_explorer,
     "l3.quaternion_explorer": l3.quaternion_explorer,
     "l3.flight_explorer": l3.flight_explorer,
+    "l3.interpolation_speed_explorer": l3.interpolation_speed_explorer,
     "l4.frame_explorer": l4.frame_explorer,
+    "l4.lean_explorer": l4.lean_explorer,
     "l4.banking_explorer": l4.banking_explorer,
     "l4.flight_explorer": l4.flight_explorer,
     "l4.smoothing_explorer": l4.smoothing_explorer,
@@ -390,7 +394,10 @@ def on_screen(fig):
     return np.asarray(fig.canvas.buffer_rgba()).copy()
 
 
-TWO_D = sorted(n for n in EXPLORERS if n.split(".")[0] in ("l1", "l2", "l5"))
+TWO_D = sorted(
+    [n for n in EXPLORERS if n.split(".")[0] in ("l1", "l2", "l5")]
+    + ["l3.interpolation_speed_explorer", "l4.lean_explorer"]
+)
 #: Explorers whose axis limits follow the values at every step (their acceleration axes):
 #: every step is a full draw there.
 LIMITS_FOLLOW = {"l5.constant_acceleration_explorer", "l5.sinusoidal_pieces_explorer"}
@@ -521,3 +528,102 @@ def test_an_explorer_sends_no_picture_before_the_browser_asks(live, monkeypatch)
     assert sent == []
     panel.figure.canvas.handle_draw({"type": "draw"})
     assert len(sent) == 1
+
+
+# --------------------------------------------------------------------------------------------
+# The explorers that were draw functions in the lessons' cells: the same picture, in place
+# --------------------------------------------------------------------------------------------
+
+
+def _lesson_bernstein(degree):
+    u = np.linspace(0, 1, 200)
+    _, ax = viz.figure(5.5, 3)
+    ax.plot(u, curves.bernstein(degree, u))
+    ax.set_xlabel("u")
+    ax.set_title(f"the {degree + 1} Bernstein polynomials of degree {degree}")
+
+
+def _lesson_rule(nodes):
+    cubic = l2.lecture_cubic()
+    l2.gauss_figure(lambda u: l2.arclength.speed(cubic, u), 0.0, 1.0, n=nodes, label="|P'(u)|")
+
+
+def _lesson_lean(radius):
+    v = np.linspace(0, 30, 200)
+    _, ax = viz.figure(5.5, 3)
+    ax.plot(v, np.degrees(np.arctan(v**2 / (9.81 * radius))), color=viz.COLORS["curve"])
+    ax.set(xlabel="speed v (m/s)", ylabel="lean (deg)", ylim=(0, 90))
+    ax.set_title(f"coordinated turn of radius {radius:.0f} m")
+
+
+#: The draw functions the lessons' cells held (issue 12 made them in-place explorers), and
+#: the values at which their pictures must be the same: every slider step, except for the
+#: turn of Lesson 3, whose one layout (tight_layout at the first picture) matches the figure
+#: drawn afresh (laid out for its own tick labels) at its default turn only.
+LESSON_DRAWINGS = {
+    "l1.bernstein_explorer": (_lesson_bernstein, "degree", range(1, 11)),
+    "l2.gauss_explorer": (_lesson_rule, "nodes", range(1, 13)),
+    "l3.interpolation_speed_explorer": (l3.interpolation_speed_figure, "angle", [150.0]),
+    "l4.lean_explorer": (_lesson_lean, "radius", np.arange(5.0, 100.1, 5.0)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(LESSON_DRAWINGS))
+def test_a_lesson_explorer_draws_the_picture_of_the_lessons_draw_function(monkeypatch, name):
+    """The static panel of the new explorer (built once, updated) and the lesson's old draw
+    function (a fresh figure) give the same pixels at each value; the slider is the same."""
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)
+    draw, key, values = LESSON_DRAWINGS[name]
+    panel = EXPLORERS[name]()
+    (control,) = panel.kwargs_widgets
+    assert control._kwarg == key
+    try:
+        for value in values:
+            plt.close("all")
+            panel.f(**{key: value})
+            ours = pixels(plt.gcf())
+            plt.close("all")
+            draw(value)
+            theirs = pixels(plt.gcf())
+            assert ours.shape == theirs.shape, value
+            differing = np.count_nonzero(np.any(ours != theirs, axis=2))
+            assert differing == 0, f"{key} = {value}: {differing} pixels differ"
+    finally:
+        plt.close("all")
+
+
+@pytest.mark.parametrize(
+    ("name", "description", "bounds", "default"),
+    [
+        ("l1.bernstein_explorer", "degree", (1, 10, 1), 3),
+        ("l2.gauss_explorer", "nodes", (1, 12, 1), 5),
+        ("l3.interpolation_speed_explorer", "turn (deg)", (10.0, 180.0, 10.0), 150.0),
+        ("l4.lean_explorer", "radius", (5.0, 100.0, 5.0), 20.0),
+    ],
+)
+def test_a_lesson_explorer_keeps_the_lessons_slider(live, name, description, bounds, default):
+    panel = EXPLORERS[name]()
+    (control,) = panel.kwargs_widgets
+    assert control.description == description
+    assert (control.min, control.max, control.step) == bounds
+    assert control.value == default
+
+
+@pytest.mark.parametrize(
+    ("make", "match"),
+    [
+        (lambda: l1.bernstein_explorer(0), "degree must be an integer from 1 to 10"),
+        (lambda: l1.bernstein_explorer(2.0), "degree must be an integer"),
+        (lambda: l2.gauss_explorer(nodes=13), "nodes must be between 1 and 12"),
+        (lambda: l2.gauss_explorer(f=3.0), "f must be a callable"),
+        (lambda: l2.gauss_explorer(a=1.0, b=0.0), "a must be less than b"),
+        (lambda: l3.interpolation_speed_explorer(200.0), "angle must be at most 180"),
+        (lambda: l4.lean_explorer(radius=1.0), "radius must be at least 5"),
+        (lambda: l4.lean_explorer(g=0.0), "g must be positive"),
+    ],
+)
+def test_a_lesson_explorer_rejects_bad_input(monkeypatch, make, match):
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    with pytest.raises(ValueError, match=match):
+        make()

@@ -738,3 +738,86 @@ def inverse_explorer(curve: Any = None):
         fraction=float_slider(0.5, 0.0, 1.0, 0.01, "s / L"),
         entries=int_slider(2, 2, 41, description="entries"),
     )
+
+
+#: The most nodes on the slider of :func:`gauss_explorer`.
+GAUSS_MAX_NODES = 12
+
+
+def gauss_explorer(
+    f: Callable[[FloatArray], ArrayLike] | None = None,
+    a: float = 0.0,
+    b: float = 1.0,
+    nodes: int = 5,
+    label: str = "|P'(u)|",
+):
+    """The picture of :func:`gauss_figure` with a slider ``nodes`` (1 to 12) for ``n``.
+
+    .. math:: \\int_a^b f \\approx \\frac{b - a}{2} \\sum_i w_i\\, f(u_i), \\qquad
+              u_i = \\frac{b - a}{2} x_i + \\frac{a + b}{2}
+
+    ``f`` defaults to the speed ``|P'(u)|`` of :func:`lecture_cubic`. Twelve bars are built
+    once; ``n`` nodes give the first ``n`` their place, width ``(b - a) w_i / 2`` and height
+    ``f(u_i)`` and hide the rest (at no width in the corner ``(a, 0)``, where the legend never
+    goes). The vertical limits are autoscaled over what is shown, as in the figure.
+    """
+    if f is None:
+        cubic = lecture_cubic()
+        f = lambda u: arclength.speed(cubic, u)  # noqa: E731
+    if not callable(f):
+        raise ValueError(f"f must be a callable f(u) -> values; got {type(f).__name__}.")
+    a, b = as_scalar(a, "a"), as_scalar(b, "b")
+    if not a < b:
+        raise ValueError(f"a must be less than b; got a = {a:g}, b = {b:g}.")
+    nodes = _count(nodes, "nodes", 1, GAUSS_MAX_NODES)
+    fine = np.linspace(a, b, 400)
+    values = _integrand(f, fine)
+
+    def setup(fig):
+        ax = fig.subplots()
+        hidden = np.zeros(GAUSS_MAX_NODES)
+        bars = ax.bar(
+            hidden + a,
+            hidden,
+            width=hidden,
+            align="edge",
+            color=COLORS["curve"],
+            alpha=0.25,
+            edgecolor=COLORS["curve"],
+            label="estimate",
+        )
+        ax.plot(fine, values, color=COLORS["second"], lw=2, label=label)
+        (dots,) = ax.plot([], [], "o", color=COLORS["keys"], ms=6, label="nodes")
+        ax.set_xlabel("u")
+        ax.set_xlim(a, b)
+        _finish(ax, "")
+        _, count_text, estimate_text = ax.get_legend().get_texts()
+
+        def update(nodes: int) -> None:
+            x, w = arclength.gauss_legendre_nodes(nodes)
+            at = 0.5 * (b - a) * x + 0.5 * (a + b)
+            widths = 0.5 * (b - a) * w
+            heights = _integrand(f, at)
+            # The widths add up to b - a (the weights sum to 2), so the bars tile the interval.
+            lefts = a + np.concatenate([[0.0], np.cumsum(widths)[:-1]])
+            for i, bar in enumerate(bars):
+                shown = i < nodes
+                bar.set_visible(shown)
+                bar.set_x(lefts[i] if shown else a)
+                bar.set_width(widths[i] if shown else 0.0)
+                bar.set_height(heights[i] if shown else 0.0)
+            dots.set_data(at, heights)
+            estimate = float(np.sum(widths * heights))
+            estimate_text.set_text(f"sum of w_i f(u_i) (b - a) / 2 = {estimate:.6f}")
+            count_text.set_text(f"{nodes} nodes")
+            ax.set_title(f"{nodes}-point Gauss-Legendre on [{a:g}, {b:g}]", fontsize=10)
+            ax.relim(visible_only=True)
+            ax.autoscale_view(scalex=False)
+
+        update(nodes)  # the layout is made for the first picture's title and ticks
+        fig.tight_layout()
+        return update
+
+    return explorer(
+        setup, (6.0, 3.4), nodes=int_slider(nodes, 1, GAUSS_MAX_NODES, description="nodes")
+    )

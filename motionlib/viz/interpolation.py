@@ -1387,3 +1387,50 @@ def multiplicity_explorer(control_points: ArrayLike | None = None) -> interactiv
         multiplicity=int_slider(1, 1, 4, description="multiplicity"),
         degree=int_slider(3, 2, degrees[-1], description="degree"),
     )
+
+
+#: The highest degree on the slider of :func:`bernstein_explorer`.
+BERNSTEIN_MAX_DEGREE = 10
+
+
+def bernstein_explorer(degree: int = 3) -> interactive:
+    r"""The ``degree + 1`` Bernstein polynomials of a degree, with a slider ``degree`` (1 to 10).
+
+    .. math:: B_{i,n}(u) = \binom{n}{i}\, u^i (1 - u)^{n - i}, \qquad i = 0, \dots, n
+
+    (the weights of a Bezier curve's control points, the Bernstein form of Parent's
+    Appendix B.4; values from :func:`motionlib.curves.bernstein`). The curves of the highest degree
+    are built once in the colour cycle's order; a degree ``n`` gives the first ``n + 1`` their
+    data and hides the rest. Every degree's polynomials span ``[0, 1]`` on both axes
+    (:math:`B_{0,n}(0) = 1`), so the limits are the ones autoscaling gives any degree.
+    """
+    integer = isinstance(degree, (int, np.integer)) and not isinstance(degree, bool)
+    if not integer or not 1 <= degree <= BERNSTEIN_MAX_DEGREE:
+        raise ValueError(
+            f"degree must be an integer from 1 to {BERNSTEIN_MAX_DEGREE}; got {degree!r}."
+        )
+    u = np.linspace(0, 1, 200)
+
+    def setup(fig):
+        ax = fig.add_subplot()
+        lines = ax.plot(u, np.zeros((u.size, BERNSTEIN_MAX_DEGREE + 1)))
+        ax.set_xlabel("u")
+        title = ax.set_title("")
+        ax.set_xlim(-0.05, 1.05)
+        ax.set_ylim(-0.05, 1.05)
+
+        def update(degree: int) -> None:
+            basis = curves.bernstein(degree, u)
+            for i, line in enumerate(lines):
+                line.set_visible(i <= degree)
+                if i <= degree:
+                    line.set_ydata(basis[:, i])
+            title.set_text(f"the {degree + 1} Bernstein polynomials of degree {degree}")
+
+        return update
+
+    return explorer(
+        setup,
+        (5.5, 3.0),
+        degree=int_slider(degree, 1, BERNSTEIN_MAX_DEGREE, description="degree"),
+    )

@@ -56,6 +56,7 @@ __all__ = [
     "frenet_problems_figure",
     "g_force_figure",
     "hills",
+    "lean_explorer",
     "noisy_path",
     "path_editor",
     "profile_figure",
@@ -1364,3 +1365,34 @@ def path_editor(keys: ArrayLike | None = None, samples: int = 120):
         t=float_slider(0.35, 0.0, 1.0, 0.01, "t"),
         frame=widgets.Dropdown(options=list(ORIENTATIONS), value="frenet", description="frame"),
     )
+
+
+def lean_explorer(radius: float = 20.0, g: float = 9.81):
+    """The lean of a coordinated turn against speed, with a slider ``radius`` (5 to 100 m).
+
+    .. math:: \\tan \\phi = \\frac{v^2}{g\\, r}
+
+    (the lean at which the felt acceleration, gravity plus the centripetal ``v^2 / r``, points
+    along the up axis; :func:`motionlib.frames.bank_angles` with ``kappa = 1 / r``), for speeds
+    from 0 to 30 m/s, in degrees. One curve, given new data at each step.
+    """
+    radius = as_scalar(radius, "radius", 5.0, 100.0)
+    g = as_scalar(g, "g")
+    if not g > 0:
+        raise ValueError(f"g must be positive; got {g:g}.")
+    v = np.linspace(0, 30, 200)
+
+    def setup(fig):
+        ax = fig.add_subplot()
+        (lean,) = ax.plot(v, 0 * v, color=COLORS["curve"])
+        ax.set(xlabel="speed v (m/s)", ylabel="lean (deg)", ylim=(0, 90))
+        ax.set_xlim(-1.5, 31.5)  # what autoscaling gives v from 0 to 30
+        title = ax.set_title("")
+
+        def update(radius: float) -> None:
+            lean.set_ydata(np.degrees(np.arctan(v**2 / (g * radius))))
+            title.set_text(f"coordinated turn of radius {radius:.0f} m")
+
+        return update
+
+    return explorer(setup, (5.5, 3.0), radius=float_slider(radius, 5.0, 100.0, 5.0, "radius"))

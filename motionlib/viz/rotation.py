@@ -870,3 +870,96 @@ def flight_animation(
 
     animation = FuncAnimation(fig, show, frames=count, interval=100, blit=False)
     return animation_html(animation)
+
+
+def interpolation_speed_explorer(angle: float = 150.0, steps: int = 10):
+    """The picture of :func:`interpolation_speed_figure` with a slider ``turn (deg)`` (10 to 180).
+
+    lerp, nlerp and slerp between the identity and a turn of ``angle`` degrees about z: the
+    keys' plane of the unit sphere, :math:`|\\mathrm{lerp}(t)|`, and the angular speed, which
+    is constant (the turn's angle per unit t) for slerp only. The artists are built once and
+    given new data at each step; the speed axes' limits follow the turn (``1.9`` times it), and
+    the layout is the one of the first picture.
+    """
+    angle = as_scalar(angle, "angle", 1.0, 180.0)
+    steps = int(as_scalar(steps, "steps", 2, 50))
+    t_dots = np.linspace(0, 1, steps + 1)
+    t = np.linspace(0, 1, 401)
+
+    def setup(fig):
+        circle, norm, speed = fig.subplots(1, 3)
+        s = np.linspace(0, 2 * np.pi, 200)
+        circle.plot(np.cos(s), np.sin(s), color=COLORS["control"], lw=1)
+        (chord,) = circle.plot([], [], "o-", color=COLORS["second"], ms=4, lw=1, label="lerp")
+        pushes = [circle.plot([], [], color=COLORS["second"], lw=0.6, ls=":")[0] for _ in t_dots]
+        (pushed,) = circle.plot(
+            [], [], "s", color=COLORS["second"], ms=5, mfc="none", label="nlerp"
+        )
+        (arc,) = circle.plot([], [], "o", color=COLORS["curve"], ms=4, label="slerp")
+        circle.plot([0, 1], [0, 0], color=COLORS["control"], lw=0.6)
+        circle.annotate("q0", (1.0, 0.0), xytext=(1.04, 0.04))
+        second = circle.annotate("q1", (1.0, 0.0), xytext=(1.05, 0.05))
+        (radius,) = circle.plot([], [], color=COLORS["control"], lw=0.6)
+        circle.set_aspect("equal")
+        circle.set_xlim(-0.2, 1.2)
+        circle.set_ylim(-0.2, 1.2)
+        circle_title = circle.set_title("", fontsize=10)
+        circle.legend(fontsize=8, loc="lower left")
+        (length,) = norm.plot(t, 0 * t, color=COLORS["second"], lw=2, label="|lerp(t)|")
+        norm.axhline(1.0, color=COLORS["curve"], lw=1.5, label="|slerp(t)| = |nlerp(t)| = 1")
+        norm.set_ylim(0, 1.1)
+        norm.set_xlabel("t")
+        norm.set_title("length of the interpolated quaternion", fontsize=10)
+        norm.legend(fontsize=8, loc="lower left")
+        rates = [
+            speed.plot([], [], color=color, lw=2, ls="-", label=name)[0]
+            for name, color in (
+                ("lerp and nlerp", COLORS["second"]),
+                ("slerp", COLORS["curve"]),
+            )
+        ]
+        level = speed.axhline(1.0, color=COLORS["control"], lw=0.8, ls="--")
+        speed.set_xlim(*_speed_xlim(t))
+        speed.set_xlabel("t")
+        speed.set_ylabel("rad per unit t")
+        speed_title = speed.set_title("", fontsize=10)
+        speed.legend(fontsize=8, loc="upper left")
+        for ax in (norm, speed):
+            ax.grid(alpha=0.3)
+
+        def update(angle: float) -> None:
+            theta = np.radians(as_scalar(angle, "angle", 1.0, 180.0))
+            half = theta / 2  # the keys' angle on the sphere
+            q0, q1 = Quaternion.identity(), Quaternion.from_axis_angle(UP, theta)
+            key = np.array([np.cos(half), np.sin(half)])
+            on_chord = (1 - t_dots)[:, None] * np.array([1.0, 0.0]) + t_dots[:, None] * key
+            out = on_chord / np.linalg.norm(on_chord, axis=1)[:, None]
+            on_arc = np.stack([np.cos(t_dots * half), np.sin(t_dots * half)], axis=1)
+            chord.set_data(*on_chord.T)
+            for line, c, p in zip(pushes, on_chord, out, strict=True):
+                line.set_data(*np.array([c, p]).T)
+            pushed.set_data(*out.T)
+            arc.set_data(*on_arc.T)
+            second.xy = tuple(on_arc[-1])
+            second.set_position(tuple(on_arc[-1] + 0.05))
+            radius.set_data([0, key[0]], [0, key[1]])
+            circle_title.set_text(f"on the sphere: keys {np.degrees(half):.0f} deg apart")
+            length.set_ydata(np.asarray(lerp(q0, q1, t).norm()))
+            for line, q in zip(rates, (nlerp(q0, q1, t), slerp(q0, q1, t)), strict=True):
+                line.set_data(*_sampled_speed(q, t))
+            level.set_ydata([theta, theta])
+            speed.set_ylim(0, 1.9 * theta)
+            speed_title.set_text(f"angular speed, {np.degrees(theta):.0f} deg turn")
+
+        update(angle)  # the layout is made for the first picture's ticks and titles
+        fig.tight_layout()
+        return update
+
+    return explorer(setup, (11.0, 3.3), angle=float_slider(angle, 10.0, 180.0, 10.0, "turn (deg)"))
+
+
+def _speed_xlim(t: FloatArray) -> tuple[float, float]:
+    """The x limits autoscaling gives the speed curves, sampled at the midpoints of ``t``."""
+    mid = (t[:-1] + t[1:]) / 2
+    margin = 0.05 * (mid[-1] - mid[0])
+    return float(mid[0] - margin), float(mid[-1] + margin)
