@@ -398,17 +398,21 @@ TWO_D = sorted(
     [n for n in EXPLORERS if n.split(".")[0] in ("l1", "l2", "l5")]
     + ["l3.interpolation_speed_explorer", "l4.lean_explorer"]
 )
-#: Explorers whose axis limits follow the values at every step (their acceleration axes):
-#: every step is a full draw there.
-LIMITS_FOLLOW = {"l5.constant_acceleration_explorer", "l5.sinusoidal_pieces_explorer"}
+#: Explorers whose axis limits follow the values at most steps (Lesson 5's acceleration axes,
+#: Lesson 3's angular speed): those axes are drawn anew there, the rest is blitted.
+LIMITS_FOLLOW = {
+    "l3.interpolation_speed_explorer",
+    "l5.constant_acceleration_explorer",
+    "l5.sinusoidal_pieces_explorer",
+}
 
 
 @pytest.mark.parametrize("name", TWO_D)
 def test_every_blitted_step_of_a_2d_explorer_is_the_full_draw(live, name):
     """After each step of a run of slider changes (every control to a nearby value, to its
     maximum, to its minimum, then back, twice), the picture the canvas sent equals, pixel for
-    pixel, the plain full draw of the same figure; and most steps are blitted (except where
-    the limits change at every step)."""
+    pixel, the plain full draw of the same figure; and most steps are blitted (where limits
+    follow the values: most steps draw only the axes whose limits changed)."""
     panel = EXPLORERS[name]()
     fig = panel.figure
     assert type(fig.canvas).__name__ == "LiveCanvas"
@@ -424,7 +428,7 @@ def test_every_blitted_step_of_a_2d_explorer_is_the_full_draw(live, name):
         differing = np.count_nonzero(np.any(sent != full, axis=2))
         assert differing == 0, f"{control.description} = {value}: {differing} pixels differ"
     if name in LIMITS_FOLLOW:
-        assert set(kinds) == {"full"}, kinds
+        assert kinds.count("axes") >= len(steps) // 2, kinds
     else:
         assert kinds.count("blit") >= len(steps) // 2, kinds
 
@@ -472,6 +476,76 @@ def test_a_changed_limit_is_drawn_in_full():
     fig.axes[0].set_ylim(-2, 2)
     fig.canvas.draw_changed()
     assert fig.canvas.last_draw == "full"
+    assert np.array_equal(on_screen(fig), full_draw(fig))
+
+
+def _two_panels(wspace: float | None = None):
+    """A live figure of two axes side by side: a line with a legend on the left, a line
+    whose limits a test changes on the right."""
+    fig = _explorer._live_figure(6, 3)
+    left, right = fig.subplots(1, 2)
+    x = np.linspace(0, 1, 50)
+    (still,) = left.plot(x, x, lw=2, label="left")
+    left.legend(loc="upper left", framealpha=0.5)
+    (moving,) = right.plot(x, 0 * x, lw=2)
+    right.set_title("right")
+    right.set_ylabel("value")
+    if wspace is None:
+        fig.tight_layout()
+    else:
+        fig.subplots_adjust(wspace=wspace)
+    fig.canvas.draw()
+    return fig, still, moving, x
+
+
+def test_a_step_that_changes_one_axes_limits_draws_that_axes_anew_and_blits_the_rest():
+    """The right axes' limits (and so its ticks, whose labels change width) follow its data;
+    the left line changes too. Each step's picture is the full draw's, most steps draw only
+    the right axes anew ("axes"), and a later step with the limits kept is a plain blit over
+    the new background (no tick of an earlier limit left behind)."""
+    fig, still, moving, x = _two_panels()
+    canvas, right = fig.canvas, fig.axes[1]
+    kinds = []
+    for k, scale in enumerate((2.0, 3.0, 40.0, 0.5, 7.0, 0.2, 100.0)):
+        moving.set_ydata(scale * np.sin(6 * x))
+        right.set_ylim(-1.1 * scale, 1.1 * scale)
+        still.set_ydata(x ** (k + 1))
+        canvas.draw_changed()
+        kinds.append(canvas.last_draw)
+        assert np.array_equal(on_screen(fig), full_draw(fig)), scale
+    assert kinds.count("axes") >= 4, kinds
+    moving.set_ydata(50 * np.cos(6 * x))  # within the last limits
+    canvas.draw_changed()
+    assert canvas.last_draw == "blit"
+    assert np.array_equal(on_screen(fig), full_draw(fig))
+
+
+def test_an_axes_whose_new_tick_labels_reach_its_neighbour_is_drawn_in_full():
+    """Axes packed close: the right axes' wider tick labels reach into the left axes' region,
+    which an axes-only redraw would paint over; the figure is drawn in full."""
+    fig, _, moving, x = _two_panels(wspace=0.02)
+    canvas, right = fig.canvas, fig.axes[1]
+    for scale in (2.0, 3.0):  # the front settles
+        moving.set_ydata(scale * x)
+        right.set_ylim(0, scale)
+        canvas.draw_changed()
+    moving.set_ydata(1e6 * x)
+    right.set_ylim(0, 1.234567e6)
+    right.yaxis.set_major_formatter("{x:,.1f}")
+    canvas.draw_changed()
+    assert canvas.last_draw == "full"
+    assert np.array_equal(on_screen(fig), full_draw(fig))
+
+
+def test_a_changed_figure_size_is_drawn_in_full():
+    fig, _, moving, x = _two_panels()
+    canvas = fig.canvas
+    moving.set_ydata(0.5 * x)
+    canvas.draw_changed()
+    fig.set_size_inches(5, 3)
+    moving.set_ydata(0.25 * x)
+    canvas.draw_changed()
+    assert canvas.last_draw == "full"
     assert np.array_equal(on_screen(fig), full_draw(fig))
 
 
@@ -558,12 +632,12 @@ def _lesson_lean(radius):
 
 #: The draw functions the lessons' cells held (issue 12 made them in-place explorers), and
 #: the values at which their pictures must be the same: every slider step, except for the
-#: turn of Lesson 3, whose one layout (tight_layout at the first picture) matches the figure
-#: drawn afresh (laid out for its own tick labels) at its default turn only.
+#: turn of Lesson 3, whose one layout (tight_layout for the smallest turn's tick labels, the
+#: widest) matches the figure drawn afresh (laid out for its own tick labels) there only.
 LESSON_DRAWINGS = {
     "l1.bernstein_explorer": (_lesson_bernstein, "degree", range(1, 11)),
     "l2.gauss_explorer": (_lesson_rule, "nodes", range(1, 13)),
-    "l3.interpolation_speed_explorer": (l3.interpolation_speed_figure, "angle", [150.0]),
+    "l3.interpolation_speed_explorer": (l3.interpolation_speed_figure, "angle", [10.0]),
     "l4.lean_explorer": (_lesson_lean, "radius", np.arange(5.0, 100.1, 5.0)),
 }
 

@@ -16,8 +16,16 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
 - **Blit.** :meth:`LiveCanvas.draw_changed` restores the kept background and paints only the
   front, when that gives the full draw's picture: no limits, size, resolution, axes position or
   set of artists changed, no 3-D axes, images or layout engine, no overlapping axes, figure texts
-  clear of the axes. An artist new to the front widens it (one full draw); otherwise (limits, a
-  3-D view) the figure is drawn in full.
+  clear of the axes. An artist new to the front widens it (one full draw).
+- **Axes whose limits changed.** When only some axes' view limits changed (an acceleration
+  panel whose limits follow its values), those axes are drawn anew, whole (background, ticks,
+  labels), and the rest is blitted: in each such axes' region (its tight bounding box, with
+  everything it paints, before and after the change, padded) the kept picture of the bare
+  figure (its patch alone) is put back, the axes is drawn there with its front left out, the
+  background is kept again, and the front is painted as in a blit. This gives the full draw's
+  picture when no other axes and no figure text paint in that region: the regions are checked
+  against every other axes' tight bounding box and every figure text (else a full draw).
+  Otherwise (size, layout, a 3-D view) the figure is drawn in full.
 - **Fast PNG.** Pictures (full or, as ipympl does, the difference to the last one) are encoded
   with zlib level 1 (PIL ``compress_level=1``): several times faster than the default level for
   a somewhat larger image, which a local browser receives at once.
@@ -42,6 +50,7 @@ from matplotlib.legend import Legend
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.text import Text
+from matplotlib.transforms import Bbox
 from PIL import Image
 
 #: zlib level of the PNG pictures sent to the browser (1: fastest).
@@ -136,6 +145,14 @@ def _is_3d(ax) -> bool:
     return getattr(ax, "name", "") == "3d"
 
 
+def _region(ax, renderer):
+    """Where a 2-D axes paints, in pixels: its tight bounding box over everything visible in
+    it (ticks, labels, title, legend, artists drawn outside it), padded by :data:`PAD` for
+    antialiasing."""
+    visible = [a for a in ax.get_children() if a.get_visible()]
+    return ax.get_tightbbox(renderer, bbox_extra_artists=visible).padded(PAD)
+
+
 class LiveCanvas(Canvas):
     """An ipympl canvas that blits 2-D slider steps and sends fast-compressed PNGs.
 
@@ -154,7 +171,12 @@ class LiveCanvas(Canvas):
         #: Painted extents of the artists (by id) since the last full draw.
         self._extents: dict[int, Any] = {}
         self._key: tuple | None = None
-        #: How the last picture was made: "full" or "blit" (the tests read it).
+        #: The bare figure (its patch alone) as RGBA pixels, kept at each full draw.
+        self._bare: np.ndarray | None = None
+        #: Each axes' painted region (by id) when it was last drawn: its padded tight box.
+        self._regions: dict[int, Any] = {}
+        #: How the last picture was made: "full", "blit" or "axes" (some axes drawn anew, the
+        #: rest blitted; the tests read it).
         self.last_draw = ""
 
     # ----------------------------------------------------------------------------------------
@@ -228,6 +250,9 @@ class LiveCanvas(Canvas):
             self._png_is_old = True
             renderer = self.get_renderer()
             renderer.clear()
+            self.figure.patch.draw(renderer)
+            self._bare = np.asarray(renderer.buffer_rgba()).copy()
+            renderer.clear()
             self.figure.draw(renderer)
             self._background = self.copy_from_bbox(self.figure.bbox)
         finally:
@@ -235,6 +260,7 @@ class LiveCanvas(Canvas):
                 artist.set_animated(False)
         self._paint(front)
         self._key = self._state()
+        self._regions = {id(ax): _region(ax, renderer) for ax in self.figure.axes}
         self._settle()
         self.manager.refresh_all()
 
@@ -277,8 +303,16 @@ class LiveCanvas(Canvas):
                     need.add(id(artist))
                 below.append(artist)
         # The figure's texts are painted after every axes: each must stay clear of the axes
-        # (and of what their front artists paint outside them); a changed one joins the front.
-        fronts = [extent(a) for ax in self.figure.axes for a in paint_order(ax) if id(a) in need]
+        # (and of what their front artists paint outside them: an axis in the front, its ticks
+        # and labels, within its axes' region); a changed one joins the front.
+        fronts = []
+        for ax in self.figure.axes:
+            for artist in paint_order(ax):
+                if id(artist) in need:
+                    box = extent(artist)
+                    if box is None and isinstance(artist, Axis):
+                        box = _region(ax, renderer)
+                    fronts.append(box)
         boxes = [ax.bbox for ax in self.figure.axes] + fronts
         for text in self.figure.texts:
             if not text.get_visible():
@@ -291,15 +325,86 @@ class LiveCanvas(Canvas):
                 return None
         return need
 
+    def _limits_changed(self) -> list[Any] | None:
+        """The axes whose view limits alone changed since the background was kept (an empty
+        list: none); None when anything else a blit needs changed too."""
+        now, kept = self._state(), self._key
+        if kept is None or now[:3] != kept[:3] or len(now[3]) != len(kept[3]):
+            return None
+        changed = []
+        for ax, new, old in zip(self.figure.axes, now[3], kept[3], strict=True):
+            if new == old:
+                continue
+            if (new[0], new[2], new[3]) != (old[0], old[2], old[3]):
+                return None
+            changed.append(ax)
+        return changed
+
+    def _redraw_regions(self, changed: list[Any]) -> tuple[dict[int, Any], dict[int, Any]] | None:
+        """The area to draw anew of each axes in ``changed`` (its painted region before and
+        after the change) and every axes' painted region now, when each area is clear of every
+        other axes' region and every figure text; None otherwise."""
+        renderer = self.get_renderer()
+        regions = {id(ax): _region(ax, renderer) for ax in self.figure.axes}
+        others = [ax for ax in self.figure.axes if ax not in changed]
+        texts = [t for t in self.figure.texts if t.get_visible()]
+        text_boxes = [_extent(t, renderer) for t in texts]
+        if any(box is None for box in text_boxes):
+            return None
+        for ax in changed:
+            old = self._regions.get(id(ax))
+            if old is None:
+                return None
+            area = Bbox.union([old, regions[id(ax)]])
+            if any(area.overlaps(regions[id(b)]) for b in others):
+                return None
+            if any(area.overlaps(box) for box in text_boxes):
+                return None
+            if any(area.overlaps(regions[id(b)]) for b in changed if b is not ax):
+                return None
+            regions[id(ax)] = area
+        return {id(ax): regions[id(ax)] for ax in changed}, regions
+
+    def _draw_axes_anew(self, changed: list[Any], areas: dict[int, Any]) -> None:
+        """Put the bare figure back in each changed axes' area, draw the axes there without
+        its front, keep the background again, then paint the front (see the module notes)."""
+        renderer = self.get_renderer()
+        self.restore_region(self._background)
+        pixels = np.asarray(renderer.buffer_rgba())
+        height, width = pixels.shape[:2]
+        for ax in changed:
+            box = areas[id(ax)]
+            left, right = max(0, int(np.floor(box.x0))), min(width, int(np.ceil(box.x1)))
+            top, bottom = (
+                max(0, int(np.floor(height - box.y1))),
+                min(height, int(np.ceil(height - box.y0))),
+            )
+            pixels[top:bottom, left:right] = self._bare[top:bottom, left:right]
+            front = [a for a in paint_order(ax) if id(a) in self._front]
+            for artist in front:
+                artist.set_animated(True)
+            try:
+                ax.draw(renderer)
+            finally:
+                for artist in front:
+                    artist.set_animated(False)
+        self._background = self.copy_from_bbox(self.figure.bbox)
+        self._paint(self._front_in_order())
+
     def draw_changed(self) -> None:
         """Send the picture after an update: a blit when it equals a full draw, else a full draw.
 
         An artist that changed for the first time, or that a front artist now touches from
-        below, joins the front (one full draw); after that its changes are blitted.
+        below, joins the front (one full draw); after that its changes are blitted. Axes whose
+        limits alone changed are drawn anew in their own regions, the rest blitted.
         """
-        if self._background is None or not self._blit_possible() or self._state() != self._key:
+        changed = self._limits_changed()
+        if self._background is None or not self._blit_possible() or changed is None:
             self.draw()  # the first picture, or one a blit cannot make
             return
+        for ax in changed:  # what its artists paint moved with the limits
+            for artist in paint_order(ax):
+                self._extents.pop(id(artist), None)
         need = self._needed_in_front()
         if need is None:
             self._front = set()
@@ -310,9 +415,20 @@ class LiveCanvas(Canvas):
             self.draw()
             return
         self._png_is_old = True
-        self.restore_region(self._background)
-        self._paint(self._front_in_order())
-        self.last_draw = "blit"
+        if changed:
+            found = self._redraw_regions(changed)
+            if found is None:
+                self.draw()
+                return
+            areas, regions = found
+            self._draw_axes_anew(changed, areas)
+            self._regions.update({id(ax): regions[id(ax)] for ax in changed})
+            self._key = self._state()
+            self.last_draw = "axes"
+        else:
+            self.restore_region(self._background)
+            self._paint(self._front_in_order())
+            self.last_draw = "blit"
         self._settle()
         self.manager.refresh_all()
 

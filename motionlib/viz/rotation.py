@@ -872,6 +872,10 @@ def flight_animation(
     return animation_html(animation)
 
 
+#: The smallest turn (degrees) on the slider of :func:`interpolation_speed_explorer`.
+SMALLEST_TURN = 10.0
+
+
 def interpolation_speed_explorer(angle: float = 150.0, steps: int = 10):
     """The picture of :func:`interpolation_speed_figure` with a slider ``turn (deg)`` (10 to 180).
 
@@ -879,7 +883,7 @@ def interpolation_speed_explorer(angle: float = 150.0, steps: int = 10):
     keys' plane of the unit sphere, :math:`|\\mathrm{lerp}(t)|`, and the angular speed, which
     is constant (the turn's angle per unit t) for slerp only. The artists are built once and
     given new data at each step; the speed axes' limits follow the turn (``1.9`` times it), and
-    the layout is the one of the first picture.
+    the layout (made once) leaves room for the smallest turn's tick labels, the widest.
     """
     angle = as_scalar(angle, "angle", 1.0, 180.0)
     steps = int(as_scalar(steps, "steps", 2, 50))
@@ -951,8 +955,11 @@ def interpolation_speed_explorer(angle: float = 150.0, steps: int = 10):
             speed.set_ylim(0, 1.9 * theta)
             speed_title.set_text(f"angular speed, {np.degrees(theta):.0f} deg turn")
 
-        update(angle)  # the layout is made for the first picture's ticks and titles
+        # One layout for every turn, made for the widest tick labels (the smallest turn's
+        # 0.00 to 0.30), so that no label of the speed axes reaches into its neighbour.
+        update(SMALLEST_TURN)
         fig.tight_layout()
+        update(angle)
         return update
 
     return explorer(setup, (11.0, 3.3), angle=float_slider(angle, 10.0, 180.0, 10.0, "turn (deg)"))
