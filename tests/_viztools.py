@@ -79,11 +79,19 @@ def check_first_slider_redraws(panel, one_step=False):
         )
 
 
+def sent(fig):
+    """The picture a live canvas made for the last change (blitted, some axes drawn anew, or
+    drawn in full: ``fig.canvas.last_draw``), as the browser got it: no draw here."""
+    return np.asarray(fig.canvas.buffer_rgba()).copy()
+
+
 def check_live_matches_static(make, monkeypatch):
     """Live, after each step of a run of slider changes (every control to a nearby value, to
-    its maximum, to its minimum, then every one back), the one figure updated in place draws
-    exactly the picture the static path draws afresh (a new figure, one update) for the same
-    values: no earlier value leaves a trace (stale limits, labels or marks)."""
+    its maximum, to its minimum, then every one back), the picture the one figure updated in
+    place sent (however the live canvas made it: a blit, the axes whose limits changed drawn
+    anew, a full draw) is exactly the picture the static path draws afresh (a new figure, one
+    update) for the same values: no earlier value leaves a trace (stale limits, labels or
+    marks); then the same for a full draw of the live figure."""
     monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)  # keep the static figure
     try:
         _compare_live_with_static(make, monkeypatch)
@@ -104,6 +112,7 @@ def _compare_live_with_static(make, monkeypatch):
         monkeypatch.setenv("MOTIONLIB_VIZ", "live")
         control.value = value
         assert panel.error is None, f"{control.description}: {panel.error}"
+        shown, how = sent(fig), getattr(fig.canvas, "last_draw", "draw")
         live = pixels(fig)
         monkeypatch.setenv("MOTIONLIB_VIZ", "static")
         static = make()
@@ -113,6 +122,8 @@ def _compare_live_with_static(make, monkeypatch):
         fresh.set_dpi(fig.dpi)
         after = pixels(fresh)
         plt.close(fresh)
-        assert after.shape == live.shape, control.description
+        assert after.shape == live.shape == shown.shape, control.description
+        differing = np.count_nonzero(np.any(after != shown, axis=2))
+        assert differing == 0, f"{control.description} = {value} ({how}): {differing} differ"
         differing = np.count_nonzero(np.any(after != live, axis=2))
         assert differing == 0, f"{control.description} = {value}: {differing} pixels differ"

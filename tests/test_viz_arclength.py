@@ -389,6 +389,7 @@ EXPLORERS = {
     "table_explorer": (pictures.table_explorer, ["entries", "u", "s"]),
     "tolerance_explorer": (pictures.tolerance_explorer, ["log10 tol", "min depth"]),
     "inverse_explorer": (pictures.inverse_explorer, ["s / L", "entries"]),
+    "gauss_explorer": (pictures.gauss_explorer, ["nodes"]),
 }
 
 

@@ -701,3 +701,15 @@ def test_a_lesson_explorer_rejects_bad_input(monkeypatch, make, match):
     monkeypatch.setenv("MOTIONLIB_VIZ", "static")
     with pytest.raises(ValueError, match=match):
         make()
+
+
+def test_the_gauss_explorer_of_a_zero_integrand_draws(monkeypatch):
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)
+    panel = l2.gauss_explorer(lambda u: 0 * u, 0.0, 2.0)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("error", "Attempting to set identical")
+        panel.f(nodes=3)
+    bottom, top = plt.gcf().axes[0].get_ylim()
+    plt.close("all")
+    assert bottom < 0 < top

@@ -337,6 +337,7 @@ EXPLORERS = {
     "bspline_explorer": (pictures.bspline_explorer, ["knot", "degree"]),
     "nurbs_explorer": (pictures.nurbs_explorer, ["weight", "point"]),
     "multiplicity_explorer": (pictures.multiplicity_explorer, ["multiplicity", "degree"]),
+    "bernstein_explorer": (pictures.bernstein_explorer, ["degree"]),
 }
 
 

@@ -25,6 +25,7 @@ from _livetools import (
 from _viztools import (
     check_every_control_changes_the_picture,
     check_first_slider_redraws,
+    check_live_matches_static,
     check_panel,
     frame_count,
     other_value,
@@ -345,6 +346,7 @@ EXPLORERS = {
         lambda: pictures.ride_explorer(coaster.Ride(coaster.closed_track(pictures.COASTER_POINTS))),
         ["t"],
     ),
+    "lean_explorer": (pictures.lean_explorer, ["radius"]),
 }
 
 
@@ -548,3 +550,22 @@ def test_site_ride_explorer_precomputes_a_different_picture_for_each_step(monkey
     assert len(data["pictures"]) == len(_precomputed.steps(panel.kwargs_widgets[0]))
     assert len(set(data["pictures"])) == len(data["pictures"]), "each step changes the picture"
     assert not plt.get_fignums()
+
+
+def test_live_lean_explorer_updated_in_place_draws_what_a_fresh_static_figure_draws(monkeypatch):
+    pytest.importorskip("ipympl")
+    check_live_matches_static(pictures.lean_explorer, monkeypatch)
+
+
+def test_lean_explorer_plots_the_coordinated_turn_lean(monkeypatch):
+    """tan(phi) = v^2 / (g r): at v = sqrt(g r) the lean is 45 degrees, for every radius."""
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)
+    panel = pictures.lean_explorer()
+    for radius in (5.0, 20.0, 90.0):  # v = sqrt(g r) within the plotted 0 to 30 m/s
+        plt.close("all")
+        panel.f(radius=radius)
+        (line,) = plt.gcf().axes[0].lines
+        v, lean = line.get_data()
+        assert np.interp(np.sqrt(9.81 * radius), v, lean) == pytest.approx(45.0, abs=0.2)
+    plt.close("all")

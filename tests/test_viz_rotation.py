@@ -26,7 +26,7 @@ from _livetools import (
     check_turned_view_survives_every_control,
     live_session,
 )
-from _viztools import frame_count
+from _viztools import check_live_matches_static, frame_count
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 from scipy.spatial.transform import Rotation
 
@@ -483,3 +483,32 @@ def test_site_flight_explorer_precomputes_a_different_picture_for_each_step(monk
     assert len(data["pictures"]) == 1 + sum(n - 1 for n in counts)
     assert len(set(data["pictures"])) == len(data["pictures"]), "each step changes the picture"
     assert not plt.get_fignums()
+
+
+def test_live_interpolation_speed_explorer_updated_in_place_draws_what_a_fresh_figure_draws(
+    monkeypatch,
+):
+    """Every turn's speed axes get new limits: those axes are drawn anew, the rest blitted;
+    the picture sent is the fresh static figure's."""
+    pytest.importorskip("ipympl")
+    check_live_matches_static(pictures.interpolation_speed_explorer, monkeypatch)
+
+
+def test_interpolation_speed_explorer_draws_slerps_constant_speed(monkeypatch):
+    """slerp turns at the turn's angle theta per unit t; nlerp is fastest at t = 1/2, where
+    the chord point's angle on the circle (half the turn's) grows at sin(W) / |c|^2 with
+    W = theta / 2 and |c|^2 = cos^2(W / 2): the turn at 4 tan(theta / 4) per unit t."""
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)
+    panel = pictures.interpolation_speed_explorer()
+    for angle in (40.0, 150.0):
+        plt.close("all")
+        panel.f(angle=angle)
+        speed = plt.gcf().axes[2]
+        nlerp_line, slerp_line = speed.lines[:2]
+        theta = np.radians(angle)
+        assert np.allclose(slerp_line.get_ydata(), theta, rtol=1e-6)
+        top = 4 * np.tan(theta / 4)
+        assert nlerp_line.get_ydata().max() == pytest.approx(top, rel=1e-4)
+        assert speed.get_ylim() == pytest.approx((0.0, 1.9 * theta))
+    plt.close("all")

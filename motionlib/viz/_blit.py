@@ -19,8 +19,9 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
   clear of the axes. An artist new to the front widens it (one full draw).
 - **Axes whose limits changed.** When only some axes' view limits changed (an acceleration
   panel whose limits follow its values), those axes are drawn anew, whole (background, ticks,
-  labels), and the rest is blitted: in each such axes' region (its tight bounding box, with
-  everything it paints, before and after the change, padded) the kept picture of the bare
+  labels), and the rest is blitted: in each such axes' region (where it paints, before and
+  after the change: its box grown by its ticks, its tick and axis labels, titles and every
+  artist not clipped to it, padded; see ``_region``) the kept picture of the bare
   figure (its patch alone) is put back, the axes is drawn there with its front left out, the
   background is kept again, and the front is painted as in a blit. This gives the full draw's
   picture when no other axes and no figure text paint in that region: the regions are checked
@@ -145,12 +146,47 @@ def _is_3d(ax) -> bool:
     return getattr(ax, "name", "") == "3d"
 
 
-def _region(ax, renderer):
-    """Where a 2-D axes paints, in pixels: its tight bounding box over everything visible in
-    it (ticks, labels, title, legend, artists drawn outside it), padded by :data:`PAD` for
-    antialiasing."""
-    visible = [a for a in ax.get_children() if a.get_visible()]
-    return ax.get_tightbbox(renderer, bbox_extra_artists=visible).padded(PAD)
+def _region(ax, renderer, axis_box: Any = None):
+    """Where a 2-D axes paints, in pixels, padded by :data:`PAD` for antialiasing: its box
+    grown by the longest tick mark and the widest spine, its axes' tick labels, axis labels
+    and offset texts, its titles, and every visible artist not clipped to it (a legend, a
+    text); an artist clipped to the axes paints within its box.
+
+    (Cheaper than ``Axes.get_tightbbox``, which lays out the title again and takes in each
+    spine's ticks.) ``axis_box(axis)`` gives an axis' tight box (default: measured anew).
+    """
+    if axis_box is None:
+        axis_box = lambda axis: axis.get_tightbbox(renderer)  # noqa: E731
+    scale = ax.figure.dpi / 72.0
+    ticks = [
+        line.get_markersize() + line.get_markeredgewidth()
+        for axis in ax._axis_map.values()
+        for tick in axis.majorTicks[:1] + axis.minorTicks[:1]
+        for line in (tick.tick1line, tick.tick2line)
+    ]
+    spines = [spine.get_linewidth() for spine in ax.spines.values() if spine.get_visible()]
+    reach = (max(ticks, default=0.0) + max(spines, default=0.0)) * scale
+    boxes = [ax.bbox.padded(reach)]
+    skip = {id(ax.patch), *map(id, ax.spines.values())}
+    for axis in ax._axis_map.values():
+        skip.add(id(axis))
+        if axis.get_visible():
+            boxes.append(axis_box(axis))
+    for title in (ax.title, ax._left_title, ax._right_title):
+        skip.add(id(title))
+        if title.get_visible() and title.get_text():
+            boxes.append(title.get_window_extent(renderer))
+    for artist in ax.get_children():
+        if id(artist) in skip or not artist.get_visible() or artist._fully_clipped_to_axes():
+            continue
+        boxes.append(artist.get_tightbbox(renderer))
+    found = [b for b in boxes if b is not None and np.all(np.isfinite(b.extents))]
+    return Bbox.union(found).padded(PAD)
+
+
+def _title_places(ax) -> list[tuple[float, float]]:
+    """Where an axes' titles are (``Axes.draw`` places them anew, above top ticks)."""
+    return [tuple(t.get_position()) for t in (ax.title, ax._left_title, ax._right_title)]
 
 
 class LiveCanvas(Canvas):
@@ -175,6 +211,10 @@ class LiveCanvas(Canvas):
         self._bare: np.ndarray | None = None
         #: Each axes' painted region (by id) when it was last drawn: its padded tight box.
         self._regions: dict[int, Any] = {}
+        #: The same, computed for the picture being made.
+        self._now: dict[int, Any] = {}
+        #: Each axis' tight box (by id) and what it depends on, from its last measurement.
+        self._axis_boxes: dict[int, tuple] = {}
         #: How the last picture was made: "full", "blit" or "axes" (some axes drawn anew, the
         #: rest blitted; the tests read it).
         self.last_draw = ""
@@ -260,7 +300,8 @@ class LiveCanvas(Canvas):
                 artist.set_animated(False)
         self._paint(front)
         self._key = self._state()
-        self._regions = {id(ax): _region(ax, renderer) for ax in self.figure.axes}
+        self._axis_boxes = {}
+        self._regions = {id(ax): _region(ax, renderer, self._axis_box) for ax in self.figure.axes}
         self._settle()
         self.manager.refresh_all()
 
@@ -311,7 +352,7 @@ class LiveCanvas(Canvas):
                 if id(artist) in need:
                     box = extent(artist)
                     if box is None and isinstance(artist, Axis):
-                        box = _region(ax, renderer)
+                        box = self._region_now(ax)
                     fronts.append(box)
         boxes = [ax.bbox for ax in self.figure.axes] + fronts
         for text in self.figure.texts:
@@ -324,6 +365,28 @@ class LiveCanvas(Canvas):
             if box is None or any(b is None or b.overlaps(box) for b in boxes):
                 return None
         return need
+
+    def _region_now(self, ax):
+        """:func:`_region` of an axes, computed once per picture."""
+        key = id(ax)
+        if key not in self._now:
+            self._now[key] = _region(ax, self.get_renderer(), self._axis_box)
+        return self._now[key]
+
+    def _axis_box(self, axis):
+        """An axis' tight box (its tick labels, label and offset text), measured again only
+        when the axis changed (its ``stale`` flag) or its view interval or axes box moved."""
+        key = (
+            tuple(axis.get_view_interval()),
+            tuple(axis.axes.bbox.bounds),
+            self.figure.dpi,
+        )
+        kept = self._axis_boxes.get(id(axis))
+        if kept is not None and kept[0] == key and not axis.stale:
+            return kept[1]
+        box = axis.get_tightbbox(self.get_renderer())
+        self._axis_boxes[id(axis)] = (key, box)
+        return box
 
     def _limits_changed(self) -> list[Any] | None:
         """The axes whose view limits alone changed since the background was kept (an empty
@@ -345,7 +408,7 @@ class LiveCanvas(Canvas):
         after the change) and every axes' painted region now, when each area is clear of every
         other axes' region and every figure text; None otherwise."""
         renderer = self.get_renderer()
-        regions = {id(ax): _region(ax, renderer) for ax in self.figure.axes}
+        regions = {id(ax): self._region_now(ax) for ax in self.figure.axes}
         others = [ax for ax in self.figure.axes if ax not in changed]
         texts = [t for t in self.figure.texts if t.get_visible()]
         text_boxes = [_extent(t, renderer) for t in texts]
@@ -398,6 +461,7 @@ class LiveCanvas(Canvas):
         below, joins the front (one full draw); after that its changes are blitted. Axes whose
         limits alone changed are drawn anew in their own regions, the rest blitted.
         """
+        self._now = {}
         changed = self._limits_changed()
         if self._background is None or not self._blit_possible() or changed is None:
             self.draw()  # the first picture, or one a blit cannot make
@@ -421,7 +485,11 @@ class LiveCanvas(Canvas):
                 self.draw()
                 return
             areas, regions = found
+            titles = [_title_places(ax) for ax in changed]
             self._draw_axes_anew(changed, areas)
+            if titles != [_title_places(ax) for ax in changed]:
+                self.draw()  # a title the draw moved (its region was measured before)
+                return
             self._regions.update({id(ax): regions[id(ax)] for ax in changed})
             self._key = self._state()
             self.last_draw = "axes"

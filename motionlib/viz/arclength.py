@@ -740,6 +740,16 @@ def inverse_explorer(curve: Any = None):
     )
 
 
+def _autoscaled(values: FloatArray, heights: FloatArray) -> tuple[float, float]:
+    """The vertical limits matplotlib's autoscaling gives the integrand's ``values`` and bars
+    of ``heights`` standing on 0: the data's span grown by 5 % at each end, except at 0, where
+    the bars' bottoms stop the margin (their sticky edge)."""
+    low = min(0.0, float(values.min()), float(heights.min()))
+    high = max(0.0, float(values.max()), float(heights.max()))
+    margin = 0.05 * (high - low)
+    return (low - margin if low < 0 else 0.0), (high + margin if high > 0 else 0.0)
+
+
 #: The most nodes on the slider of :func:`gauss_explorer`.
 GAUSS_MAX_NODES = 12
 
@@ -759,7 +769,8 @@ def gauss_explorer(
     ``f`` defaults to the speed ``|P'(u)|`` of :func:`lecture_cubic`. Twelve bars are built
     once; ``n`` nodes give the first ``n`` their place, width ``(b - a) w_i / 2`` and height
     ``f(u_i)`` and hide the rest (at no width in the corner ``(a, 0)``, where the legend never
-    goes). The vertical limits are autoscaled over what is shown, as in the figure.
+    goes). The vertical limits are the ones autoscaling gives what is shown, as in the figure
+    (:func:`_autoscaled`).
     """
     if f is None:
         cubic = lecture_cubic()
@@ -811,8 +822,12 @@ def gauss_explorer(
             estimate_text.set_text(f"sum of w_i f(u_i) (b - a) / 2 = {estimate:.6f}")
             count_text.set_text(f"{nodes} nodes")
             ax.set_title(f"{nodes}-point Gauss-Legendre on [{a:g}, {b:g}]", fontsize=10)
-            ax.relim(visible_only=True)
-            ax.autoscale_view(scalex=False)
+            limits = _autoscaled(values, heights)
+            if limits[0] == limits[1]:  # an integrand of zero: matplotlib widens it
+                ax.relim(visible_only=True)
+                ax.autoscale_view(scalex=False)
+            elif limits != ax.get_ylim():  # setting them marks the axis changed
+                ax.set_ylim(*limits)
 
         update(nodes)  # the layout is made for the first picture's title and ticks
         fig.tight_layout()
