@@ -713,3 +713,17 @@ def test_the_gauss_explorer_of_a_zero_integrand_draws(monkeypatch):
     bottom, top = plt.gcf().axes[0].get_ylim()
     plt.close("all")
     assert bottom < 0 < top
+
+
+def test_a_longer_axis_label_with_new_limits_is_the_full_draw():
+    """The right axes' limits change and its label grows toward the left axes: the step's
+    picture (however made) is still the full draw's."""
+    fig, still, moving, x = _two_panels()
+    canvas, right = fig.canvas, fig.axes[1]
+    for k, (scale, label) in enumerate(((2.0, "v"), (3.0, "v"), (4.0, "a much longer label"))):
+        moving.set_ydata(scale * x)
+        right.set_ylim(0, scale)
+        right.set_ylabel(label, fontsize=8 + 4 * k)
+        still.set_ydata(x ** (k + 2))
+        canvas.draw_changed()
+        assert np.array_equal(on_screen(fig), full_draw(fig)), label

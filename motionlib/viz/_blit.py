@@ -375,11 +375,15 @@ class LiveCanvas(Canvas):
 
     def _axis_box(self, axis):
         """An axis' tight box (its tick labels, label and offset text), measured again only
-        when the axis changed (its ``stale`` flag) or its view interval or axes box moved."""
+        when the axis changed (its ``stale`` flag), its view interval or axes box moved, or
+        its label changed."""
         key = (
             tuple(axis.get_view_interval()),
             tuple(axis.axes.bbox.bounds),
             self.figure.dpi,
+            axis.label.get_text(),
+            axis.label.get_fontsize(),
+            axis.label.get_visible(),
         )
         kept = self._axis_boxes.get(id(axis))
         if kept is not None and kept[0] == key and not axis.stale:
