@@ -153,6 +153,7 @@ def test_live_panel_reports_a_callback_error_instead_of_dying(live):
 # --------------------------------------------------------------------------------------------
 
 EXPLORERS = {
+    "l1.bernstein_explorer": l1.bernstein_explorer,
     "l1.curve_explorer": lambda: l1.curve_explorer("bezier"),
     "l1.curve_explorer-polyline": lambda: l1.curve_explorer("polyline"),
     "l1.hermite_explorer": l1.hermite_explorer,
@@ -162,13 +163,16 @@ EXPLORERS = {
     "l1.blended_parabolas_explorer": l1.blended_parabolas_explorer,
     "l1.bspline_explorer": l1.bspline_explorer,
     "l1.nurbs_explorer": l1.nurbs_explorer,
+    "l2.gauss_explorer": l2.gauss_explorer,
     "l2.table_explorer": l2.table_explorer,
     "l2.tolerance_explorer": l2.tolerance_explorer,
     "l2.inverse_explorer": l2.inverse_explorer,
     "l3.euler_explorer": l3.euler_explorer,
     "l3.quaternion_explorer": l3.quaternion_explorer,
     "l3.flight_explorer": l3.flight_explorer,
+    "l3.interpolation_speed_explorer": l3.interpolation_speed_explorer,
     "l4.frame_explorer": l4.frame_explorer,
+    "l4.lean_explorer": l4.lean_explorer,
     "l4.banking_explorer": l4.banking_explorer,
     "l4.flight_explorer": l4.flight_explorer,
     "l4.smoothing_explorer": l4.smoothing_explorer,
@@ -390,18 +394,25 @@ def on_screen(fig):
     return np.asarray(fig.canvas.buffer_rgba()).copy()
 
 
-TWO_D = sorted(n for n in EXPLORERS if n.split(".")[0] in ("l1", "l2", "l5"))
-#: Explorers whose axis limits follow the values at every step (their acceleration axes):
-#: every step is a full draw there.
-LIMITS_FOLLOW = {"l5.constant_acceleration_explorer", "l5.sinusoidal_pieces_explorer"}
+TWO_D = sorted(
+    [n for n in EXPLORERS if n.split(".")[0] in ("l1", "l2", "l5")]
+    + ["l3.interpolation_speed_explorer", "l4.lean_explorer"]
+)
+#: Explorers whose axis limits follow the values at most steps (Lesson 5's acceleration axes,
+#: Lesson 3's angular speed): those axes are drawn anew there, the rest is blitted.
+LIMITS_FOLLOW = {
+    "l3.interpolation_speed_explorer",
+    "l5.constant_acceleration_explorer",
+    "l5.sinusoidal_pieces_explorer",
+}
 
 
 @pytest.mark.parametrize("name", TWO_D)
 def test_every_blitted_step_of_a_2d_explorer_is_the_full_draw(live, name):
     """After each step of a run of slider changes (every control to a nearby value, to its
     maximum, to its minimum, then back, twice), the picture the canvas sent equals, pixel for
-    pixel, the plain full draw of the same figure; and most steps are blitted (except where
-    the limits change at every step)."""
+    pixel, the plain full draw of the same figure; and most steps are blitted (where limits
+    follow the values: most steps draw only the axes whose limits changed)."""
     panel = EXPLORERS[name]()
     fig = panel.figure
     assert type(fig.canvas).__name__ == "LiveCanvas"
@@ -417,7 +428,7 @@ def test_every_blitted_step_of_a_2d_explorer_is_the_full_draw(live, name):
         differing = np.count_nonzero(np.any(sent != full, axis=2))
         assert differing == 0, f"{control.description} = {value}: {differing} pixels differ"
     if name in LIMITS_FOLLOW:
-        assert set(kinds) == {"full"}, kinds
+        assert kinds.count("axes") >= len(steps) // 2, kinds
     else:
         assert kinds.count("blit") >= len(steps) // 2, kinds
 
@@ -465,6 +476,76 @@ def test_a_changed_limit_is_drawn_in_full():
     fig.axes[0].set_ylim(-2, 2)
     fig.canvas.draw_changed()
     assert fig.canvas.last_draw == "full"
+    assert np.array_equal(on_screen(fig), full_draw(fig))
+
+
+def _two_panels(wspace: float | None = None):
+    """A live figure of two axes side by side: a line with a legend on the left, a line
+    whose limits a test changes on the right."""
+    fig = _explorer._live_figure(6, 3)
+    left, right = fig.subplots(1, 2)
+    x = np.linspace(0, 1, 50)
+    (still,) = left.plot(x, x, lw=2, label="left")
+    left.legend(loc="upper left", framealpha=0.5)
+    (moving,) = right.plot(x, 0 * x, lw=2)
+    right.set_title("right")
+    right.set_ylabel("value")
+    if wspace is None:
+        fig.tight_layout()
+    else:
+        fig.subplots_adjust(wspace=wspace)
+    fig.canvas.draw()
+    return fig, still, moving, x
+
+
+def test_a_step_that_changes_one_axes_limits_draws_that_axes_anew_and_blits_the_rest():
+    """The right axes' limits (and so its ticks, whose labels change width) follow its data;
+    the left line changes too. Each step's picture is the full draw's, most steps draw only
+    the right axes anew ("axes"), and a later step with the limits kept is a plain blit over
+    the new background (no tick of an earlier limit left behind)."""
+    fig, still, moving, x = _two_panels()
+    canvas, right = fig.canvas, fig.axes[1]
+    kinds = []
+    for k, scale in enumerate((2.0, 3.0, 40.0, 0.5, 7.0, 0.2, 100.0)):
+        moving.set_ydata(scale * np.sin(6 * x))
+        right.set_ylim(-1.1 * scale, 1.1 * scale)
+        still.set_ydata(x ** (k + 1))
+        canvas.draw_changed()
+        kinds.append(canvas.last_draw)
+        assert np.array_equal(on_screen(fig), full_draw(fig)), scale
+    assert kinds.count("axes") >= 4, kinds
+    moving.set_ydata(50 * np.cos(6 * x))  # within the last limits
+    canvas.draw_changed()
+    assert canvas.last_draw == "blit"
+    assert np.array_equal(on_screen(fig), full_draw(fig))
+
+
+def test_an_axes_whose_new_tick_labels_reach_its_neighbour_is_drawn_in_full():
+    """Axes packed close: the right axes' wider tick labels reach into the left axes' region,
+    which an axes-only redraw would paint over; the figure is drawn in full."""
+    fig, _, moving, x = _two_panels(wspace=0.02)
+    canvas, right = fig.canvas, fig.axes[1]
+    for scale in (2.0, 3.0):  # the front settles
+        moving.set_ydata(scale * x)
+        right.set_ylim(0, scale)
+        canvas.draw_changed()
+    moving.set_ydata(1e6 * x)
+    right.set_ylim(0, 1.234567e6)
+    right.yaxis.set_major_formatter("{x:,.1f}")
+    canvas.draw_changed()
+    assert canvas.last_draw == "full"
+    assert np.array_equal(on_screen(fig), full_draw(fig))
+
+
+def test_a_changed_figure_size_is_drawn_in_full():
+    fig, _, moving, x = _two_panels()
+    canvas = fig.canvas
+    moving.set_ydata(0.5 * x)
+    canvas.draw_changed()
+    fig.set_size_inches(5, 3)
+    moving.set_ydata(0.25 * x)
+    canvas.draw_changed()
+    assert canvas.last_draw == "full"
     assert np.array_equal(on_screen(fig), full_draw(fig))
 
 
@@ -521,3 +602,128 @@ def test_an_explorer_sends_no_picture_before_the_browser_asks(live, monkeypatch)
     assert sent == []
     panel.figure.canvas.handle_draw({"type": "draw"})
     assert len(sent) == 1
+
+
+# --------------------------------------------------------------------------------------------
+# The explorers that were draw functions in the lessons' cells: the same picture, in place
+# --------------------------------------------------------------------------------------------
+
+
+def _lesson_bernstein(degree):
+    u = np.linspace(0, 1, 200)
+    _, ax = viz.figure(5.5, 3)
+    ax.plot(u, curves.bernstein(degree, u))
+    ax.set_xlabel("u")
+    ax.set_title(f"the {degree + 1} Bernstein polynomials of degree {degree}")
+
+
+def _lesson_rule(nodes):
+    cubic = l2.lecture_cubic()
+    l2.gauss_figure(lambda u: l2.arclength.speed(cubic, u), 0.0, 1.0, n=nodes, label="|P'(u)|")
+
+
+def _lesson_lean(radius):
+    v = np.linspace(0, 30, 200)
+    _, ax = viz.figure(5.5, 3)
+    ax.plot(v, np.degrees(np.arctan(v**2 / (9.81 * radius))), color=viz.COLORS["curve"])
+    ax.set(xlabel="speed v (m/s)", ylabel="lean (deg)", ylim=(0, 90))
+    ax.set_title(f"coordinated turn of radius {radius:.0f} m")
+
+
+#: The draw functions the lessons' cells held (issue 12 made them in-place explorers), and
+#: the values at which their pictures must be the same: every slider step, except for the
+#: turn of Lesson 3, whose one layout (tight_layout for the smallest turn's tick labels, the
+#: widest) matches the figure drawn afresh (laid out for its own tick labels) there only.
+LESSON_DRAWINGS = {
+    "l1.bernstein_explorer": (_lesson_bernstein, "degree", range(1, 11)),
+    "l2.gauss_explorer": (_lesson_rule, "nodes", range(1, 13)),
+    "l3.interpolation_speed_explorer": (l3.interpolation_speed_figure, "angle", [10.0]),
+    "l4.lean_explorer": (_lesson_lean, "radius", np.arange(5.0, 100.1, 5.0)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(LESSON_DRAWINGS))
+def test_a_lesson_explorer_draws_the_picture_of_the_lessons_draw_function(monkeypatch, name):
+    """The static panel of the new explorer (built once, updated) and the lesson's old draw
+    function (a fresh figure) give the same pixels at each value; the slider is the same."""
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)
+    draw, key, values = LESSON_DRAWINGS[name]
+    panel = EXPLORERS[name]()
+    (control,) = panel.kwargs_widgets
+    assert control._kwarg == key
+    try:
+        for value in values:
+            plt.close("all")
+            panel.f(**{key: value})
+            ours = pixels(plt.gcf())
+            plt.close("all")
+            draw(value)
+            theirs = pixels(plt.gcf())
+            assert ours.shape == theirs.shape, value
+            differing = np.count_nonzero(np.any(ours != theirs, axis=2))
+            assert differing == 0, f"{key} = {value}: {differing} pixels differ"
+    finally:
+        plt.close("all")
+
+
+@pytest.mark.parametrize(
+    ("name", "description", "bounds", "default"),
+    [
+        ("l1.bernstein_explorer", "degree", (1, 10, 1), 3),
+        ("l2.gauss_explorer", "nodes", (1, 12, 1), 5),
+        ("l3.interpolation_speed_explorer", "turn (deg)", (10.0, 180.0, 10.0), 150.0),
+        ("l4.lean_explorer", "radius", (5.0, 100.0, 5.0), 20.0),
+    ],
+)
+def test_a_lesson_explorer_keeps_the_lessons_slider(live, name, description, bounds, default):
+    panel = EXPLORERS[name]()
+    (control,) = panel.kwargs_widgets
+    assert control.description == description
+    assert (control.min, control.max, control.step) == bounds
+    assert control.value == default
+
+
+@pytest.mark.parametrize(
+    ("make", "match"),
+    [
+        (lambda: l1.bernstein_explorer(0), "degree must be an integer from 1 to 10"),
+        (lambda: l1.bernstein_explorer(2.0), "degree must be an integer"),
+        (lambda: l2.gauss_explorer(nodes=13), "nodes must be between 1 and 12"),
+        (lambda: l2.gauss_explorer(f=3.0), "f must be a callable"),
+        (lambda: l2.gauss_explorer(a=1.0, b=0.0), "a must be less than b"),
+        (lambda: l3.interpolation_speed_explorer(200.0), "angle must be at most 180"),
+        (lambda: l4.lean_explorer(radius=1.0), "radius must be at least 5"),
+        (lambda: l4.lean_explorer(g=0.0), "g must be positive"),
+    ],
+)
+def test_a_lesson_explorer_rejects_bad_input(monkeypatch, make, match):
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    with pytest.raises(ValueError, match=match):
+        make()
+
+
+def test_the_gauss_explorer_of_a_zero_integrand_draws(monkeypatch):
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)
+    panel = l2.gauss_explorer(lambda u: 0 * u, 0.0, 2.0)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("error", "Attempting to set identical")
+        panel.f(nodes=3)
+    bottom, top = plt.gcf().axes[0].get_ylim()
+    plt.close("all")
+    assert bottom < 0 < top
+
+
+def test_a_longer_axis_label_with_new_limits_is_the_full_draw():
+    """The right axes' limits change and its label grows toward the left axes: the step's
+    picture (however made) is still the full draw's."""
+    fig, still, moving, x = _two_panels()
+    canvas, right = fig.canvas, fig.axes[1]
+    for k, (scale, label) in enumerate(((2.0, "v"), (3.0, "v"), (4.0, "a much longer label"))):
+        moving.set_ydata(scale * x)
+        right.set_ylim(0, scale)
+        right.set_ylabel(label, fontsize=8 + 4 * k)
+        still.set_ydata(x ** (k + 2))
+        canvas.draw_changed()
+        assert np.array_equal(on_screen(fig), full_draw(fig)), label
