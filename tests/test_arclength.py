@@ -485,3 +485,15 @@ def test_table_bad_input():
         arclength.adaptive_table(curves.Polyline([[0, 0], [1, 1]]), tol=0)
     with pytest.raises(ValueError, match="max_samples"):
         arclength.adaptive_table(random_catmull_rom(1), tol=1e-12, max_samples=100)
+
+
+@pytest.mark.parametrize("scale", [1e-160, 1e-200, 1e150])
+def test_a_curve_scaled_by_a_power_of_ten_has_its_length_scaled(scale):
+    """Found by hypothesis: at 1e-160 the squared speed underflowed into subnormal numbers,
+    the integrand lost its digits and the adaptive rule gave up (a ValueError)."""
+    points = np.array([[0.813579795, 0.0], [0.0, 0.0], [0.0, 0.0]])
+    reference = arclength.arc_length(curves.CatmullRom(points))
+    scaled = arclength.arc_length(curves.CatmullRom(points * scale))
+    assert scaled == pytest.approx(reference * scale, rel=1e-9)
+    table = arclength.ArcLength(curves.CatmullRom(points * scale), tol=1e-9)
+    assert table.length == pytest.approx(reference * scale, rel=1e-9)

@@ -7,7 +7,7 @@ Oracles: closed forms (circle, helix, the semicubical parabola with a cusp), sci
 import numpy as np
 import pytest
 import splines
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from test_arclength import Helix, quad_length, random_catmull_rom
@@ -170,6 +170,8 @@ def test_a_curve_that_rests_for_a_whole_segment():
     ),
     fractions=arrays(float, 20, elements=st.floats(0, 1)),
 )
+# found by hypothesis: the curve nearly stops at its end, unseen by the table's 5-point rules
+@example(points=np.array([[0.5, 0.0], [0.0, 1e-5], [0.0, 0.0]]), fractions=np.zeros(20))
 def test_inverse_of_random_catmull_rom_curves(points, fractions):
     curve = curves.CatmullRom(points)
     length = arclength.arc_length(curve)
@@ -180,6 +182,20 @@ def test_inverse_of_random_catmull_rom_curves(points, fractions):
     u = arc.parameter(s)
     assert np.all((u >= curve.domain[0]) & (u <= curve.domain[1]))
     np.testing.assert_allclose(arc.arc_length(u), s, rtol=0, atol=1e-9 * arc.length)
+
+
+@pytest.mark.parametrize("lift", [1e-3, 1e-5, 1e-7])
+def test_a_curve_that_nearly_stops_at_its_end_is_measured_to_the_tolerance(lift):
+    """(0.5, 0) -> (0, lift) -> (0, 0): the last segment swings back along x and creeps the
+    last ``lift`` along y, so the speed falls to about ``lift`` within a sliver at the very end,
+    between the end and a Gauss rule's first node, where the rule's estimates agree by accident.
+    """
+    curve = curves.CatmullRom([[0.5, 0.0], [0.0, lift], [0.0, 0.0]])
+    true = quad_length(curve)
+    for tol in (1e-6, 1e-9, 1e-11):
+        table = arclength.ArcLength(curve, tol=tol)
+        assert abs(table.length - true) <= tol * true, (tol, table.length / true - 1)
+        assert abs(arclength.arc_length(curve, tol=tol) - true) <= tol * true, tol
 
 
 def test_arclength_bad_input():

@@ -50,8 +50,25 @@ def _derivative(curve: Any, u: FloatArray, order: int = 1) -> FloatArray:
     return require_finite(values, f"curve.derivative(u, {order})")
 
 
+#: Below this squared speed, ``|P'|^2`` has lost digits to underflow (subnormal numbers).
+_TINY_SQUARE = 1e-290
+
+
 def _speed(curve: Any, u: FloatArray) -> FloatArray:
-    return np.sqrt(np.einsum("ij,ij->i", d := _derivative(curve, u), d))
+    """``|P'(u)|``; scaled where squaring would underflow (a curve of size 1e-160, say)."""
+    d = _derivative(curve, u)
+    squared = np.einsum("ij,ij->i", d, d)
+    tiny = squared < _TINY_SQUARE
+    if tiny.any():
+        small = d[tiny]
+        scale = np.max(np.abs(small), axis=1)
+        scaled = np.divide(
+            small, scale[:, None], out=np.zeros_like(small), where=scale[:, None] > 0
+        )
+        speed = np.sqrt(squared)
+        speed[tiny] = scale * np.sqrt(np.einsum("ij,ij->i", scaled, scaled))
+        return speed
+    return np.sqrt(squared)
 
 
 def _breakpoints(curve: Any, lo: float, hi: float) -> FloatArray:
