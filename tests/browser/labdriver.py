@@ -44,7 +44,9 @@ def wait_idle(page: Page, timeout: float = 60, settle: float = 0.5) -> None:
 
 
 def prompts(page: Page) -> list[str]:
-    return [p.strip() for p in page.locator(CODE_PROMPTS).all_inner_texts()]
+    # textContent, not innerText: JupyterLab's default windowing (content-visibility) leaves
+    # cells out of view unrendered, and their innerText empty
+    return [p.strip() for p in page.locator(CODE_PROMPTS).all_text_contents()]
 
 
 def run_all(page: Page, timeout: float = 120) -> None:
@@ -73,7 +75,7 @@ def run_all(page: Page, timeout: float = 120) -> None:
 
 
 def error_outputs(page: Page) -> list[str]:
-    return page.locator(ERROR_OUTPUT).all_inner_texts()
+    return page.locator(ERROR_OUTPUT).all_text_contents()
 
 
 def slider_image(page: Page, index: int = 0) -> str:
