@@ -512,6 +512,7 @@ def test_ride_queries_reject_bad_arc_lengths_and_times(ride):
 @settings(max_examples=25, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1), lift=st.floats(1.0, 6.0))
 @example(seed=17003608, lift=6.0)  # the station is feeble: the lap closed 0.011 off
+@example(seed=18080, lift=1.0)  # a crest of 0.04 g: airtime, the cart keeps its side
 def test_random_rides_conserve_energy_keep_v_continuous_and_never_flip(seed, lift):
     ride = coaster.Ride(coaster.closed_track(random_track(seed)), lift_speed=lift, samples=512)
     s = np.linspace(0, ride.length, 1500)
@@ -527,5 +528,12 @@ def test_random_rides_conserve_energy_keep_v_continuous_and_never_flip(seed, lif
     )
     np.testing.assert_allclose(np.linalg.det(m), 1, atol=1e-10)
     assert np.min(np.einsum("ij,ij->i", cart.normal[:-1], cart.normal[1:])) > 0.9  # no flips
-    assert np.min(ride.g_forces(s)[:, 1]) > 0  # pressed into the seat all the way
+    felt = ride.g_forces(s)
+    across = np.linalg.norm(felt[:, 1:], axis=1)
+    firm = across >= coaster.FEEBLE
+    assert firm.any()
+    assert np.min(felt[firm, 1]) > 0  # firmly pressed: into the seat, never out of it
+    # Feeble (a crest near weightlessness): the cart keeps its side rather than flip over,
+    # so the rider may float out of the seat, but by less than the feeble share of g.
+    assert np.min(felt[~firm, 1], initial=0.0) > -coaster.FEEBLE
     np.testing.assert_allclose(cart.normal[0], cart.normal[-1], atol=1e-6)  # a lap closes
