@@ -60,37 +60,22 @@ def measure(lessons: list[str], mode: str) -> dict[str, list[dict]]:
         sys.path.insert(0, str(BROWSER_TESTS))
     import labdriver
     import labserver
-    from playwright.sync_api import sync_playwright
 
     results: dict[str, list[dict]] = {}
     with tempfile.TemporaryDirectory(prefix="motionlib-bench-") as base:
+        env = {"MOTIONLIB_VIZ": mode} if mode else None
         # JupyterLab's own windowing, as a student gets it (the tests render every cell)
-        server = labserver.start(
-            Path(base), {"MOTIONLIB_VIZ": mode} if mode else None, windowing=None
-        )
-        try:
-            with sync_playwright() as playwright:
-                browser = playwright.chromium.launch(
-                    executable_path=labserver.CHROMIUM, args=labserver.CHROMIUM_ARGS
-                )
-                try:
-                    for name in lessons:
-                        context = browser.new_context(viewport={"width": 1400, "height": 1000})
-                        page = context.new_page()
-                        page.set_default_timeout(30_000)
-                        labdriver.install_picture_clock(page)
-                        labdriver.open_notebook(page, server.url(f"lessons/{name}"))
-                        labdriver.run_all(page, timeout=240)
-                        before, began = process_times(), time.monotonic()
-                        results[name] = labdriver.sweep_sliders(page)
-                        used = cpu_between(before, process_times()).get("other sessions", 0.0)
-                        cores = os.cpu_count() or 1
-                        OTHERS_LOAD[name] = used / 1e3 / ((time.monotonic() - began) * cores)
-                        context.close()
-                finally:
-                    browser.close()
-        finally:
-            labserver.stop(server)
+        with labserver.lab_and_browser(Path(base), env, windowing=None) as (server, browser):
+            for name in lessons:
+                context, page = labdriver.new_page(browser)
+                labdriver.open_notebook(page, server.url(f"lessons/{name}"))
+                labdriver.run_all(page, timeout=240)
+                before, began = process_times(), time.monotonic()
+                results[name] = labdriver.sweep_sliders(page)
+                used = cpu_between(before, process_times()).get("other sessions", 0.0)
+                cores = os.cpu_count() or 1
+                OTHERS_LOAD[name] = used / 1e3 / ((time.monotonic() - began) * cores)
+                context.close()
     return results
 
 

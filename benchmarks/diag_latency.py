@@ -658,7 +658,6 @@ def run(
         sys.path.insert(0, str(BROWSER_TESTS))
     import labdriver
     import labserver
-    from playwright.sync_api import sync_playwright
 
     all_rows: dict[str, list[dict]] = {}
     with tempfile.TemporaryDirectory(prefix="motionlib-diag-") as base:
@@ -671,108 +670,92 @@ def run(
         extra.mkdir()
         (extra / "jupyter_server_config.py").write_text(SERVER_CONFIG)
         env = {"MOTIONLIB_DIAG_LOG": str(log), "JUPYTER_CONFIG_PATH": str(extra)}
-        server = labserver.start(base_path, env)
-        try:
-            with sync_playwright() as playwright:
-                browser = playwright.chromium.launch(
-                    executable_path=labserver.CHROMIUM, args=labserver.CHROMIUM_ARGS
-                )
-                try:
-                    for name in lessons:
-                        context = browser.new_context(viewport={"width": 1400, "height": 1000})
-                        page = context.new_page()
-                        page.set_default_timeout(30_000)
-                        page.add_init_script(PAGE_SCRIPT)
-                        cdp = context.new_cdp_session(page)
-                        cdp.send("Performance.enable")
-                        labdriver.install_picture_clock(page)
-                        labdriver.open_notebook(page, server.url(f"lessons/{name}"))
-                        labdriver.run_all(page, timeout=240)
-                        probe = page.evaluate(TIMER_PROBE)
-                        print(f"{name}: page timers while idle: setTimeout(0) "
-                              f"{probe['timeout0']:.1f} ms, rAF interval {probe['raf']:.1f} ms")  # fmt: skip
-                        page.evaluate("window.__mlLog.length = 0")
-                        if trace:
-                            browser.start_tracing(page=page, categories=TRACE_CATEGORIES)
-                        labdriver.settle(page, labdriver.explorers(page)[0], 0.3)
-                        before = process_times()
-                        time.sleep(2.0)
-                        idle = cpu_between(before, process_times())
-                        print(f"{name}: CPU while nothing happens (ms per s): " + ", ".join(
-                            f"{k} {v / 2:.0f}" for k, v in sorted(idle.items())
-                        ))  # fmt: skip
-                        done = []
-                        for p, panel in enumerate(labdriver.explorers(page)[:explorers]):
-                            panel.scroll_into_view_if_needed()
-                            labdriver.wait_live_canvas(panel)
-                            count = panel.locator(labdriver.SLIDER_HANDLE).count()
-                            for k in range(steps):
-                                s = k % count
-                                labdriver.settle(page, panel, 0.3)
-                                handle = panel.locator(labdriver.SLIDER_HANDLE).nth(s)
-                                handle.scroll_into_view_if_needed()
-                                handle.focus()
-                                at_max = handle.get_attribute("aria-valuenow") == (
-                                    handle.get_attribute("aria-valuemax")
-                                )
-                                page.wait_for_timeout(150)
-                                # the same timing as labdriver.press_and_time, with nothing but
-                                # the key press and the wait for the picture between the CPU
-                                # snapshots
-                                before = process_times()
-                                metrics = _page_metrics(cdp)
-                                key = "ArrowLeft" if at_max else "ArrowRight"
-                                if synthetic:
-                                    handle.dispatch_event("keydown", {"key": key, "bubbles": True})
-                                else:
-                                    page.keyboard.press(key)
-                                pressed = page.evaluate("window.__mlKeyDown")
-                                drawn = panel.evaluate(labdriver._NEXT_PICTURE, [pressed, 20_000])
-                                used = cpu_between(before, process_times())
-                                if drawn < pressed:
-                                    raise AssertionError("no new picture within 20 s")
-                                ms = drawn - pressed
-                                for key, value in _page_metrics(cdp).items():
-                                    used["page " + key] = (value - metrics[key]) * 1e3
-                                done.append(
-                                    {"explorer": p, "slider": s, "measured": ms, "cpu": used}
-                                )
-                            labdriver.settle(page, panel, 0.3)
-                        if trace:
-                            trace_out = trace.with_suffix(f".{Path(name).stem}.json")
-                            trace_out.write_bytes(browser.stop_tracing())
-                            print(f"{name}: Chromium trace of the steps: {trace_out}")
-                            print(busiest(json.loads(trace_out.read_text())))
-                        page_log = page.evaluate("window.__mlLog")
-                        sockets = page.evaluate("window.__mlSockets")
-                        context.close()
-                        time.sleep(0.5)
-                        events = list(page_log)
-                        for path in (log, Path(str(log) + ".server")):
-                            if path.exists():
-                                events += [json.loads(x) for x in path.read_text().splitlines()]
-                        seen_in = sum(1 for e in page_log if e["what"] == "ws_in")
-                        seen_kernel = sum(
-                            1 for e in events if e["src"] == "kernel" and e["what"] == "iopub_out"
+        with labserver.lab_and_browser(base_path, env) as (server, browser):
+            for name in lessons:
+                context, page = labdriver.new_page(browser, PAGE_SCRIPT)
+                cdp = context.new_cdp_session(page)
+                cdp.send("Performance.enable")
+                labdriver.open_notebook(page, server.url(f"lessons/{name}"))
+                labdriver.run_all(page, timeout=240)
+                probe = page.evaluate(TIMER_PROBE)
+                print(f"{name}: page timers while idle: setTimeout(0) "
+                      f"{probe['timeout0']:.1f} ms, rAF interval {probe['raf']:.1f} ms")  # fmt: skip
+                page.evaluate("window.__mlLog.length = 0")
+                if trace:
+                    browser.start_tracing(page=page, categories=TRACE_CATEGORIES)
+                labdriver.settle(page, labdriver.explorers(page)[0], 0.3)
+                before = process_times()
+                time.sleep(2.0)
+                idle = cpu_between(before, process_times())
+                print(f"{name}: CPU while nothing happens (ms per s): " + ", ".join(
+                    f"{k} {v / 2:.0f}" for k, v in sorted(idle.items())
+                ))  # fmt: skip
+                done = []
+                for p, panel in enumerate(labdriver.explorers(page)[:explorers]):
+                    panel.scroll_into_view_if_needed()
+                    labdriver.wait_live_canvas(panel)
+                    count = panel.locator(labdriver.SLIDER_HANDLE).count()
+                    for k in range(steps):
+                        s = k % count
+                        labdriver.settle(page, panel, 0.3)
+                        handle = panel.locator(labdriver.SLIDER_HANDLE).nth(s)
+                        handle.scroll_into_view_if_needed()
+                        handle.focus()
+                        at_max = handle.get_attribute("aria-valuenow") == (
+                            handle.get_attribute("aria-valuemax")
                         )
-                        print(f"{name}: {sockets} WebSockets hooked; frames seen in the page "
-                              f"{seen_in} (in), kernel IOPub sends logged {seen_kernel} "
-                              "(whole run, both include Run All)")  # fmt: skip
-                        if out:
-                            raw = out.with_suffix(f".{Path(name).stem}.events.json")
-                            raw.write_text(json.dumps(sorted(events, key=lambda e: e["t"])))
-                        rows = analyse(events, done)
-                        all_rows[name] = rows
-                        by_explorer: dict[int, list[dict]] = {}
-                        for r in rows:
-                            by_explorer.setdefault(r["step"].get("explorer", -1), []).append(r)
-                        for p, rs in sorted(by_explorer.items()):
-                            print()
-                            print(table(rs, f"{name} explorer {p}"))
-                finally:
-                    browser.close()
-        finally:
-            labserver.stop(server)
+                        page.wait_for_timeout(150)
+                        # the same timing as labdriver.press_and_time, with nothing but
+                        # the key press and the wait for the picture between the CPU
+                        # snapshots
+                        before = process_times()
+                        metrics = _page_metrics(cdp)
+                        key = "ArrowLeft" if at_max else "ArrowRight"
+                        if synthetic:
+                            handle.dispatch_event("keydown", {"key": key, "bubbles": True})
+                        else:
+                            page.keyboard.press(key)
+                        pressed = page.evaluate("window.__mlKeyDown")
+                        drawn = panel.evaluate(labdriver._NEXT_PICTURE, [pressed, 20_000])
+                        used = cpu_between(before, process_times())
+                        if drawn < pressed:
+                            raise AssertionError("no new picture within 20 s")
+                        ms = drawn - pressed
+                        for key, value in _page_metrics(cdp).items():
+                            used["page " + key] = (value - metrics[key]) * 1e3
+                        done.append({"explorer": p, "slider": s, "measured": ms, "cpu": used})
+                    labdriver.settle(page, panel, 0.3)
+                if trace:
+                    trace_out = trace.with_suffix(f".{Path(name).stem}.json")
+                    trace_out.write_bytes(browser.stop_tracing())
+                    print(f"{name}: Chromium trace of the steps: {trace_out}")
+                    print(busiest(json.loads(trace_out.read_text())))
+                page_log = page.evaluate("window.__mlLog")
+                sockets = page.evaluate("window.__mlSockets")
+                context.close()
+                time.sleep(0.5)
+                events = list(page_log)
+                for path in (log, Path(str(log) + ".server")):
+                    if path.exists():
+                        events += [json.loads(x) for x in path.read_text().splitlines()]
+                seen_in = sum(1 for e in page_log if e["what"] == "ws_in")
+                seen_kernel = sum(
+                    1 for e in events if e["src"] == "kernel" and e["what"] == "iopub_out"
+                )
+                print(f"{name}: {sockets} WebSockets hooked; frames seen in the page "
+                      f"{seen_in} (in), kernel IOPub sends logged {seen_kernel} "
+                      "(whole run, both include Run All)")  # fmt: skip
+                if out:
+                    raw = out.with_suffix(f".{Path(name).stem}.events.json")
+                    raw.write_text(json.dumps(sorted(events, key=lambda e: e["t"])))
+                rows = analyse(events, done)
+                all_rows[name] = rows
+                by_explorer: dict[int, list[dict]] = {}
+                for r in rows:
+                    by_explorer.setdefault(r["step"].get("explorer", -1), []).append(r)
+                for p, rs in sorted(by_explorer.items()):
+                    print()
+                    print(table(rs, f"{name} explorer {p}"))
     every = [r for rs in all_rows.values() for r in rs]
     print()
     print(table(every, "all steps"))

@@ -234,6 +234,18 @@ _PICTURE = """(panel) => {
 }"""
 
 
+def new_page(browser, init_script: str | None = None):
+    """A fresh context and page of the size the tests and benchmarks use, with the picture clock
+    (and ``init_script`` before it); returns ``(context, page)``."""
+    context = browser.new_context(viewport={"width": 1400, "height": 1000})
+    page = context.new_page()
+    page.set_default_timeout(30_000)
+    if init_script:
+        page.add_init_script(init_script)
+    install_picture_clock(page)
+    return context, page
+
+
 def install_picture_clock(page: Page) -> None:
     """Stamp canvases and images with page times (call before the first ``goto``)."""
     page.add_init_script(PICTURE_CLOCK)

@@ -19,6 +19,8 @@ import sys
 import time
 import urllib.error
 import urllib.request
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -159,3 +161,22 @@ def stop(server: Lab) -> None:
         os.killpg(server.process.pid, signal.SIGKILL)
     except ProcessLookupError:
         pass
+
+
+@contextmanager
+def lab_and_browser(
+    base: Path, extra_env: dict[str, str] | None = None, windowing: str | None = "none"
+) -> Iterator[tuple[Lab, object]]:
+    """A JupyterLab (:func:`start`'s arguments) and headless Chromium, both stopped after."""
+    from playwright.sync_api import sync_playwright
+
+    server = start(base, extra_env, windowing)
+    try:
+        with sync_playwright() as playwright:
+            browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+            try:
+                yield server, browser
+            finally:
+                browser.close()
+    finally:
+        stop(server)
