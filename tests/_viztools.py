@@ -85,34 +85,44 @@ def sent(fig):
     return np.asarray(fig.canvas.buffer_rgba()).copy()
 
 
-def check_live_matches_static(make, monkeypatch):
+def check_live_matches_static(make, monkeypatch, often="blit"):
     """Live, after each step of a run of slider changes (every control to a nearby value, to
     its maximum, to its minimum, then every one back), the picture the one figure updated in
     place sent (however the live canvas made it: a blit, the axes whose limits changed drawn
     anew, a full draw) is exactly the picture the static path draws afresh (a new figure, one
     update) for the same values: no earlier value leaves a trace (stale limits, labels or
-    marks); then the same for a full draw of the live figure."""
+    marks); then the same for a full draw of the live figure. So the sent picture is also the
+    live figure's own full draw.
+
+    ``often``: how the live canvas made at least a quarter of the pictures
+    (``fig.canvas.last_draw``): ``"blit"`` (only the changed artists painted over the saved
+    background), ``"axes"`` (for an explorer whose axis limits follow the values: only the axes
+    whose limits changed drawn anew), or ``"full"``. The first steps, and those that change
+    the figure's layout, are drawn in full."""
     monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)  # keep the static figure
     try:
-        _compare_live_with_static(make, monkeypatch)
+        _compare_live_with_static(make, monkeypatch, often)
     finally:
         plt.close("all")
         # Importing ipympl's canvas makes it pyplot's backend; the tests draw with Agg.
         plt.switch_backend("agg")
 
 
-def _compare_live_with_static(make, monkeypatch):
+def _compare_live_with_static(make, monkeypatch, often):
     monkeypatch.setenv("MOTIONLIB_VIZ", "live")
     plt.close("all")
     panel = make()
     fig = panel.figure
+    assert type(fig.canvas).__name__ == "LiveCanvas", type(fig.canvas)
     steps = [(c, v) for c in panel.kwargs_widgets for v in (other_value(c), c.max, c.min)]
     steps += [(c, c.value) for c in panel.kwargs_widgets]
+    kinds = []
     for control, value in steps:
         monkeypatch.setenv("MOTIONLIB_VIZ", "live")
         control.value = value
         assert panel.error is None, f"{control.description}: {panel.error}"
-        shown, how = sent(fig), getattr(fig.canvas, "last_draw", "draw")
+        shown, how = sent(fig), fig.canvas.last_draw
+        kinds.append(how)
         live = pixels(fig)
         monkeypatch.setenv("MOTIONLIB_VIZ", "static")
         static = make()
@@ -127,3 +137,4 @@ def _compare_live_with_static(make, monkeypatch):
         assert differing == 0, f"{control.description} = {value} ({how}): {differing} differ"
         differing = np.count_nonzero(np.any(after != live, axis=2))
         assert differing == 0, f"{control.description} = {value}: {differing} pixels differ"
+    assert kinds.count(often) >= len(steps) // 4, kinds

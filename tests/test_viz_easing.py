@@ -421,10 +421,15 @@ def test_explorer_is_an_interactive_panel_with_its_sliders(name):
     check_panel(make(), descriptions)
 
 
+#: Explorers whose acceleration axes' limits follow the values: most steps draw those axes anew
+#: and blit the rest, instead of blitting the changed artists alone.
+REDRAWN = {"constant_acceleration_explorer": "axes", "sinusoidal_pieces_explorer": "axes"}
+
+
 @pytest.mark.parametrize("name", EXPLORERS)
 def test_live_explorer_updated_in_place_draws_what_a_fresh_static_figure_draws(name, monkeypatch):
     pytest.importorskip("ipympl")
-    check_live_matches_static(EXPLORERS[name][0], monkeypatch)
+    check_live_matches_static(EXPLORERS[name][0], monkeypatch, often=REDRAWN.get(name, "blit"))
 
 
 @pytest.mark.parametrize("name", EXPLORERS)

@@ -394,43 +394,8 @@ def on_screen(fig):
     return np.asarray(fig.canvas.buffer_rgba()).copy()
 
 
-TWO_D = sorted(
-    [n for n in EXPLORERS if n.split(".")[0] in ("l1", "l2", "l5")]
-    + ["l3.interpolation_speed_explorer", "l4.lean_explorer"]
-)
-#: Explorers whose axis limits follow the values at most steps (Lesson 5's acceleration axes,
-#: Lesson 3's angular speed): those axes are drawn anew there, the rest is blitted.
-LIMITS_FOLLOW = {
-    "l3.interpolation_speed_explorer",
-    "l5.constant_acceleration_explorer",
-    "l5.sinusoidal_pieces_explorer",
-}
-
-
-@pytest.mark.parametrize("name", TWO_D)
-def test_every_blitted_step_of_a_2d_explorer_is_the_full_draw(live, name):
-    """After each step of a run of slider changes (every control to a nearby value, to its
-    maximum, to its minimum, then back, twice), the picture the canvas sent equals, pixel for
-    pixel, the plain full draw of the same figure; and most steps are blitted (where limits
-    follow the values: most steps draw only the axes whose limits changed)."""
-    panel = EXPLORERS[name]()
-    fig = panel.figure
-    assert type(fig.canvas).__name__ == "LiveCanvas"
-    steps = [(c, v) for c in panel.kwargs_widgets for v in (other_value(c), c.max, c.min)]
-    steps += [(c, c.value) for c in panel.kwargs_widgets]
-    kinds = []
-    for control, value in steps * 2:
-        control.value = value
-        assert panel.error is None, f"{control.description}: {panel.error}"
-        kinds.append(fig.canvas.last_draw)
-        sent = on_screen(fig)
-        full = full_draw(fig)
-        differing = np.count_nonzero(np.any(sent != full, axis=2))
-        assert differing == 0, f"{control.description} = {value}: {differing} pixels differ"
-    if name in LIMITS_FOLLOW:
-        assert kinds.count("axes") >= len(steps) // 2, kinds
-    else:
-        assert kinds.count("blit") >= len(steps) // 2, kinds
+# Every 2-D explorer's blitted (or per-axes) pictures equal its full draw and a fresh static
+# figure, step by step: _viztools.check_live_matches_static, run by each lesson's viz tests.
 
 
 def test_3d_explorers_draw_in_full(live):

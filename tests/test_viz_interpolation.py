@@ -347,10 +347,21 @@ def test_explorer_is_an_interactive_panel_with_its_sliders(name):
     check_panel(make(), descriptions)
 
 
-@pytest.mark.parametrize("name", EXPLORERS)
+#: The live walk also takes the curve explorer's other kinds of curve (the Bezier polygon, the
+#: polyline's keys alone), whose artists differ.
+LIVE = {
+    **{name: make for name, (make, _) in EXPLORERS.items()},
+    "curve_explorer-bezier": lambda: pictures.curve_explorer("bezier"),
+    "curve_explorer-polyline": lambda: pictures.curve_explorer("polyline"),
+}
+
+
+@pytest.mark.parametrize("name", LIVE)
 def test_live_explorer_updated_in_place_draws_what_a_fresh_static_figure_draws(name, monkeypatch):
     pytest.importorskip("ipympl")
-    check_live_matches_static(EXPLORERS[name][0], monkeypatch)
+    # a new multiplicity or degree changes the title, the panels' layout and limits: drawn in full
+    often = "full" if name == "multiplicity_explorer" else "blit"
+    check_live_matches_static(LIVE[name], monkeypatch, often)
 
 
 @pytest.mark.parametrize("name", EXPLORERS)

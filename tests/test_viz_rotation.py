@@ -491,7 +491,7 @@ def test_live_interpolation_speed_explorer_updated_in_place_draws_what_a_fresh_f
     """Every turn's speed axes get new limits: those axes are drawn anew, the rest blitted;
     the picture sent is the fresh static figure's."""
     pytest.importorskip("ipympl")
-    check_live_matches_static(pictures.interpolation_speed_explorer, monkeypatch)
+    check_live_matches_static(pictures.interpolation_speed_explorer, monkeypatch, often="axes")
 
 
 def test_interpolation_speed_explorer_draws_slerps_constant_speed(monkeypatch):
