@@ -326,6 +326,43 @@ def test_generated_cases_are_reproducible_from_the_seed():
         bad.cases(seed=0)
 
 
+def _nested(depth):
+    value = 1.0
+    for _ in range(depth):
+        value = [value]
+    return value
+
+
+@pytest.mark.parametrize(
+    "inputs, found",
+    [
+        ({"x": [1.0, {"y": (2, object())}]}, "found object"),
+        ({"x": np.array(["a", "b"])}, "found ndarray of dtype <U1"),
+        ({"x": [np.complex128(1j)]}, "found numpy complex128 scalar"),
+        ({"x": {1: 2.0}}, "found dict with keys that are not strings"),
+        ({"x": _nested(values.MAX_DEPTH + 2)}, "nested too deeply"),
+        ({"x": np.zeros(values.MAX_ELEMENTS + 1)}, "too large"),
+    ],
+)
+def test_inputs_that_cannot_travel_to_the_kernel_are_named(inputs, found):
+    """Fixed and generated inputs alike: the error names what, deep inside, has no plain
+    form (or cannot travel), instead of a grader that fails later on the student's kernel."""
+    with pytest.raises(ValueError, match=f"must hold only plain data.*{found}"):
+        spec.case("c", inputs)
+    with pytest.raises(ValueError, match=f"case 0\\) must hold only plain data.*{found}"):
+        spec.generated("g", lambda rng: inputs).cases(seed=0)
+
+
+def test_plain_inputs_reach_the_check_as_the_kernel_gets_them():
+    inputs = {"t": np.asfortranarray(np.ones((2, 3))), "n": np.int64(3), "k": (1, 2.5)}
+    fixed = spec.case("c", inputs).inputs
+    (drawn,) = spec.generated("g", lambda rng: inputs, count=1).cases(seed=0)
+    for plain in (fixed, drawn):
+        assert values.dumps(plain) == values.dumps(values.loads(values.dumps(inputs)))
+        assert type(plain["n"]) is int and plain["k"] == [1, 2.5]
+        assert plain["t"] is not inputs["t"]
+
+
 # ---------------------------------------------------------------- loader and release
 
 

@@ -103,12 +103,12 @@ class Check:
             assert self.inputs is not None
             return [values.roundtrip(self.inputs)]
         rng = np.random.default_rng(self.seed if seed is None else seed)
-        drawn = []
-        for i in range(self.count):
-            inputs = self.generator(rng)
-            _require_plain_inputs(inputs, f"the generator of check {self.name!r} (case {i})")
-            drawn.append(values.roundtrip(inputs))
-        return drawn
+        return [
+            _require_plain_inputs(
+                self.generator(rng), f"the generator of check {self.name!r} (case {i})"
+            )
+            for i in range(self.count)
+        ]
 
 
 #: The kinds of exercise a course set uses (issue 11): formula given, conditions given, buggy code
@@ -275,25 +275,33 @@ def _require_name(name: Any, what: str) -> str:
     return name
 
 
-def _require_plain_inputs(inputs: Any, what: str) -> None:
+def _require_plain_inputs(inputs: Any, what: str) -> Inputs:
+    """``inputs`` as the kernel gets them (:func:`values.roundtrip`), or a ValueError saying
+    what in them is not plain data (or is nested too deeply, or too large, to travel)."""
     if not isinstance(inputs, dict) or not all(isinstance(k, str) for k in inputs):
         raise ValueError(
             f"{what} must give a dict of keyword arguments; got {type(inputs).__name__}."
         )
-    unsupported = _find_unsupported(values.encode(inputs))
+    try:
+        plain = values.roundtrip(inputs)
+        unsupported = _find_unsupported(plain)
+    except values.EncodingError as exc:
+        unsupported = str(exc)
     if unsupported:
         raise ValueError(
             f"{what} must hold only plain data (numbers, strings, lists, dicts, numpy arrays); "
             f"found {unsupported}."
         )
+    return plain
 
 
 def _find_unsupported(data: Any) -> str | None:
+    """The type name of the first value without a plain form in ``data`` (decoded values)."""
+    if isinstance(data, values.Unsupported):
+        return data.type_name
     if isinstance(data, list):
         return next((found for item in data if (found := _find_unsupported(item))), None)
     if isinstance(data, dict):
-        if "$unsupported" in data:
-            return str(data["$unsupported"])
         return next((f for item in data.values() if (f := _find_unsupported(item))), None)
     return None
 
@@ -353,9 +361,9 @@ def case(
     """
     _require_name(name, "the name of a check")
     points = _check_options(name, points, rtol, atol, compare, hint, property)
-    _require_plain_inputs(inputs, f"the inputs of check {name!r}")
+    plain = _require_plain_inputs(inputs, f"the inputs of check {name!r}")
     return Check(
-        name, points, inputs=values.roundtrip(inputs), rtol=float(rtol), atol=float(atol),
+        name, points, inputs=plain, rtol=float(rtol), atol=float(atol),
         compare=compare, hint=hint, property=property,
     )  # fmt: skip
 
