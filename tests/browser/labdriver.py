@@ -368,8 +368,9 @@ def sweep_sliders(page: Page, quiet: float = 0.3) -> list[dict]:
         panel.scroll_into_view_if_needed()
         wait_live_canvas(panel)
         count = panel.locator(SLIDER_HANDLE).count()
+        settle(page, panel, quiet)
         for s in range(count):
-            settle(page, panel, quiet)
+            # the panel has settled: before its first slider, or after the previous one's step
             before, reading = picture(panel), panel.locator(".widget-readout").nth(s).inner_text()
             latency, after_reading = press_and_time(page, panel, s)
             settle(page, panel, quiet)
