@@ -421,8 +421,9 @@ def test_explorer_is_an_interactive_panel_with_its_sliders(name):
     check_panel(make(), descriptions)
 
 
-#: Explorers whose acceleration axes' limits follow the values: most steps draw those axes anew
-#: and blit the rest, instead of blitting the changed artists alone.
+#: The walk's steps jump far (to a slider's ends and back): the acceleration's limits of these
+#: change at most of them, so that axes is drawn anew and the rest blitted. Single key steps
+#: mostly blit (test_two_times_explorers_blit_most_single_key_steps_...).
 REDRAWN = {"constant_acceleration_explorer": "axes", "sinusoidal_pieces_explorer": "axes"}
 
 
@@ -430,6 +431,72 @@ REDRAWN = {"constant_acceleration_explorer": "axes", "sinusoidal_pieces_explorer
 def test_live_explorer_updated_in_place_draws_what_a_fresh_static_figure_draws(name, monkeypatch):
     pytest.importorskip("ipympl")
     check_live_matches_static(EXPLORERS[name][0], monkeypatch, often=REDRAWN.get(name, "blit"))
+
+
+@pytest.fixture
+def live(monkeypatch):
+    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+    plt.close("all")
+    yield
+    plt.close("all")
+    plt.switch_backend("agg")
+
+
+TWO_TIMES = (pictures.constant_acceleration_explorer, pictures.sinusoidal_pieces_explorer)
+
+
+def check_acceleration_limits(fig, where):
+    """The acceleration axes holds every value of the ease's acceleration; its limits are -b
+    and b, with b the first of 1, 2 or 5 times a power of ten at or above 1.1 times the largest
+    magnitude."""
+    acceleration = fig.axes[2]
+    label = fig.axes[0].lines[0].get_label()  # the ease's own line, on each panel
+    (ease,) = (line for line in acceleration.lines if line.get_label() == label)
+    largest = 1.1 * np.max(np.abs(ease.get_ydata()))
+    low, high = acceleration.get_ylim()
+    assert low == -high and largest <= high * (1 + 1e-12), (where, low, high, largest)
+    mantissa = round(high / 10 ** np.floor(np.log10(high)), 9)
+    assert mantissa in (1, 2, 5), (where, high)
+    below = high * {1: 0.5, 2: 0.5, 5: 0.4}[mantissa]  # the level under it
+    assert below < largest, (where, high, largest)
+
+
+@pytest.mark.parametrize("make", TWO_TIMES)
+def test_two_times_explorers_blit_most_single_key_steps_in_symmetric_stepped_limits(live, make):
+    """A key press moves a slider by one step: the acceleration's limits (symmetric, in half-
+    decade steps) mostly stay, so most steps are blitted (when the limits followed every value,
+    every step drew that axes anew); then both sliders to the ends of their ranges."""
+    panel = make()
+    fig = panel.figure
+    kinds = []
+    for control in panel.kwargs_widgets:
+        start = control.value
+        for k in [*range(1, 4), *range(2, -4, -1), *range(-2, 1)]:
+            control.value = min(max(start + k * control.step, control.min), control.max)
+            kinds.append(fig.canvas.last_draw)
+            check_acceleration_limits(fig, panel.kwargs)
+    assert kinds.count("blit") >= 2 * len(kinds) // 3, kinds
+    first, second = panel.kwargs_widgets
+    for a in (first.min + first.step, first.max):
+        for b in (second.min + second.step, second.max):
+            first.value, second.value = a, b
+            check_acceleration_limits(fig, panel.kwargs)
+
+
+@pytest.mark.parametrize(
+    "value, bound",
+    [(0.0, 1.0), (-3.0, 1.0), (1e-3, 1e-3), (0.0011, 2e-3), (1.0, 1.0), (1.5, 2.0), (2.0, 2.0),
+     (2.0000000000000004, 2.0), (2.01, 5.0), (4.99, 5.0), (5.0, 5.0), (5.1, 10.0), (9.9, 10.0),
+     (10.0, 10.0), (12.0, 20.0), (37.0, 50.0), (3.1e7, 5e7)],
+)  # fmt: skip
+def test_nice_bound_is_the_first_1_2_5_level_at_or_above(value, bound):
+    assert pictures._nice_bound(value) == pytest.approx(bound, rel=1e-12)
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+def test_nice_bound_refuses_what_has_no_level(value):
+    with pytest.raises(ValueError, match="finite value"):
+        pictures._nice_bound(value)
 
 
 @pytest.mark.parametrize("name", EXPLORERS)

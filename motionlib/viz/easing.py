@@ -249,6 +249,24 @@ def _profile_artists(
     return update
 
 
+def _nice_bound(value: float) -> float:
+    """The smallest of 1, 2 and 5 times a power of ten that is at least ``value``.
+
+    A bound of axis limits that moves in steps of about half a decade as ``value`` grows or
+    shrinks, so that nearby values share limits (and tick labels). 1 for ``value <= 0``.
+    """
+    if not np.isfinite(value):
+        raise ValueError(f"an axis bound needs a finite value; got {value!r}.")
+    if value <= 0:
+        return 1.0
+    power = 10.0 ** np.floor(np.log10(value))
+    for mantissa in (1.0, 2.0, 5.0):
+        # slack for rounding: 2.0000000000000004 gives 2, not 5
+        if value <= mantissa * power * (1 + 1e-12):
+            return float(mantissa * power)
+    return float(10 * power)
+
+
 def _two_times_explorer(
     make: Callable[[float, float], Any],
     names: tuple[str, str],
@@ -260,9 +278,12 @@ def _two_times_explorer(
 
     Draws distance, velocity and acceleration with the two times marked and the constant speed
     (``speed``: its name and how to get it from the ease) drawn on the velocity plot. The limits
-    of distance and velocity stay fixed, so that every slider change shows; the acceleration's
-    limits follow its values (they grow without bound as a ramp gets shorter). A first time
-    above the second is drawn with the second raised to it.
+    of distance and velocity stay fixed, so that every slider change shows. The acceleration
+    grows without bound as a ramp gets shorter, so its limits follow it, in steps: they are
+    symmetric about zero (speeding up and slowing down compare at a glance) at the first 1, 2
+    or 5 times a power of ten above its largest magnitude (:func:`_nice_bound`). Most slider
+    steps leave them, and the tick labels, where they were. A first time above the second is
+    drawn with the second raised to it.
     """
     make(*values)  # bad defaults fail here, not in a slider callback
     speed_name, speed_of = speed
@@ -293,7 +314,8 @@ def _two_times_explorer(
             note.set_y(level + 0.05)
             note.set_text(f"{speed_name} = {level:.3f}")
             acceleration.relim()
-            acceleration.autoscale_view(scalex=False)
+            bound = _nice_bound(1.1 * np.max(np.abs(acceleration.dataLim.intervaly)))
+            acceleration.set_ylim(-bound, bound)
 
         return update
 
