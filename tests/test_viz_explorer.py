@@ -384,8 +384,13 @@ def test_live_mode_leaves_pyplot_on_its_backend():
 
 
 def full_draw(fig):
-    """The figure drawn the plain way (Agg, every artist in order), as RGBA pixels."""
+    """The figure drawn the plain way (Agg, every artist in order), as RGBA pixels.
+
+    A draw marks what it places (a title it puts back where it was) as changed; the live
+    canvas clears those marks after its own draws, and so does this one, so that the next
+    step finds what the update changed and nothing else."""
     FigureCanvasAgg.draw(fig.canvas)
+    fig.canvas._settle()
     return np.asarray(fig.canvas.buffer_rgba()).copy()
 
 
@@ -395,15 +400,170 @@ def on_screen(fig):
 
 
 # Every 2-D explorer's blitted (or per-axes) pictures equal its full draw and a fresh static
-# figure, step by step: _viztools.check_live_matches_static, run by each lesson's viz tests.
+# figure, step by step: _viztools.check_live_matches_static, run by each lesson's viz tests
+# (Lessons 1, 2 and 5) and here for the explorers of Lessons 3 and 4, 3-D ones among them.
+
+#: The explorers of Lessons 3 and 4 with a 3-D axes (the path editor: a 2-D and a 3-D one).
+EXPLORERS_3D = [
+    "l3.euler_explorer",
+    "l3.quaternion_explorer",
+    "l3.flight_explorer",
+    "l4.frame_explorer",
+    "l4.banking_explorer",
+    "l4.flight_explorer",
+    "l4.path_editor",
+]
 
 
-def test_3d_explorers_draw_in_full(live):
+def _walk(control) -> list:
+    """A control's values for a walk: a nearby value, its maximum and its minimum (a menu:
+    each of its other options, then its own)."""
+    if isinstance(control, widgets.Dropdown):
+        options = list(control.options)
+        i = options.index(control.value)
+        return options[i + 1 :] + options[:i]
+    return [other_value(control), control.max, control.min]
+
+
+def _check_live_walk_matches_static(make, monkeypatch) -> list[str]:
+    """``_viztools.check_live_matches_static`` for explorers with menus too: after each step
+    of a walk (every control through :func:`_walk`, then every one back), the picture the
+    live figure sent equals the picture a fresh static figure draws for the same values, and
+    so does the live figure's own full draw. Returns how each picture was made."""
+    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)  # keep the static figure
+    try:
+        monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+        plt.close("all")
+        panel = make()
+        fig = panel.figure
+        assert type(fig.canvas).__name__ == "LiveCanvas", type(fig.canvas)
+        fig.canvas.handle_draw({"type": "draw"})  # the browser asks for the first picture
+        steps = [(c, v) for c in panel.kwargs_widgets for v in _walk(c)]
+        steps += [(c, c.value) for c in panel.kwargs_widgets]
+        kinds = []
+        for control, value in steps:
+            monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+            control.value = value
+            assert panel.error is None, f"{control.description}: {panel.error}"
+            shown, how = on_screen(fig), fig.canvas.last_draw
+            kinds.append(how)
+            live = full_draw(fig)
+            monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+            static = make()
+            plt.close("all")
+            static.f(**panel.kwargs)
+            fresh = plt.gcf()
+            fresh.set_dpi(fig.dpi)
+            after = pixels(fresh)
+            plt.close(fresh)
+            assert after.shape == live.shape == shown.shape, control.description
+            where = f"{control.description} = {value} ({how})"
+            differing = np.count_nonzero(np.any(after != shown, axis=2))
+            assert differing == 0, f"{where}: {differing} pixels sent differ from the static"
+            differing = np.count_nonzero(np.any(after != live, axis=2))
+            assert differing == 0, f"{where}: {differing} pixels of the full draw differ"
+        return kinds
+    finally:
+        plt.close("all")
+        plt.switch_backend("agg")  # importing ipympl's canvas made it pyplot's backend
+
+
+@pytest.mark.parametrize("name", [*EXPLORERS_3D, "l4.smoothing_explorer"])
+def test_3d_steps_with_a_fixed_view_are_blitted_and_equal_the_full_draw(name, monkeypatch):
+    """Every control to a nearby value, its maximum, its minimum (every option of a menu)
+    and back: the picture sent after each step is a fresh static figure's and the live
+    figure's own full draw, and every step but the first (which finds the front) and at most
+    two more (an artist that comes to touch the front joins it) is a blit."""
+    kinds = _check_live_walk_matches_static(EXPLORERS[name], monkeypatch)
+    assert kinds.count("blit") >= len(kinds) - 3, kinds
+
+
+def _axes_3d(fig):
+    return next(ax for ax in fig.axes if ax.name == "3d")
+
+
+def _turn(fig, ax, dx: float = 0.25, dy: float = 0.1, steps: int = 3) -> None:
+    """Drag the mouse across a 3-D axes (left button: it turns the view), as a browser does:
+    press, moves (each answered by the picture the browser then asks for), release."""
+    canvas = fig.canvas
+    box = ax.bbox
+    a = np.array([box.x0 + 0.5 * box.width, box.y0 + 0.5 * box.height])
+    b = a + np.array([dx * box.width, dy * box.height])
+    MouseEvent("button_press_event", canvas, *a, button=1)._process()
+    for f in np.linspace(0, 1, steps + 1)[1:]:
+        MouseEvent("motion_notify_event", canvas, *(a + f * (b - a)), button=1)._process()
+        canvas.handle_draw({"type": "draw"})
+    MouseEvent("button_release_event", canvas, *b, button=1)._process()
+
+
+def _settle_front(panel, control) -> None:
+    """Two steps of a control: the first picture, then the one that widens the front."""
+    for value in (other_value(control, 0.1), other_value(control, 0.2)):
+        control.value = value
+    control.value = other_value(control, 0.3)
+    assert panel.figure.canvas.last_draw == "blit"
+
+
+@pytest.mark.parametrize("name", EXPLORERS_3D)
+def test_a_turned_3d_view_draws_in_full_and_the_next_step_blits_over_the_new_view(live, name):
+    """A drag across the 3-D axes turns the view: each picture of the turn is a full draw
+    (the full draw's picture, a new one); the next slider step is a blit again, over the
+    turned view's background (the full draw's picture, not the view before the turn)."""
+    panel = EXPLORERS[name]()
+    fig, canvas = panel.figure, panel.figure.canvas
+    canvas.handle_draw({"type": "draw"})
+    control = panel.kwargs_widgets[0]
+    _settle_front(panel, control)
+    ax = _axes_3d(fig)
+    before, view = on_screen(fig), (ax.elev, ax.azim)
+    _turn(fig, ax)
+    assert (ax.elev, ax.azim) != view, "the drag turned the view"
+    assert canvas.last_draw == "full"
+    turned = on_screen(fig)
+    assert np.array_equal(turned, full_draw(fig))
+    assert np.count_nonzero(np.any(turned != before, axis=2)) > 1000
+    for value in (other_value(control, 0.1), control.max, control.min):
+        control.value = value
+        assert panel.error is None
+        assert canvas.last_draw == "blit", value
+        assert np.array_equal(on_screen(fig), full_draw(fig)), value
+
+
+def test_dragging_a_point_of_the_path_editor_blits_both_axes(live):
+    """Each picture the browser asks for while a point of the path editor is dragged (the
+    2-D plan and the 3-D path and glider change) is a blit and the full draw's picture."""
+    panel = l4.path_editor()
+    fig, canvas = panel.figure, panel.figure.canvas
+    _settle_front(panel, panel.kwargs_widgets[0])
+    (draggable,) = panel.draggables
+    top = panel._axes(draggable)
+    points = draggable.points
+    kinds = []
+    for k, (start, move) in enumerate([(3, (0.5, -0.4)), (5, (-0.6, 0.3)), (3, (0.2, 0.6))]):
+        a, b = top.transData.transform([points[start], points[start] + move])
+        MouseEvent("button_press_event", canvas, *a, button=1)._process()
+        for f in (0.25, 0.5, 0.75, 1.0):
+            MouseEvent("motion_notify_event", canvas, *(a + f * (b - a)), button=1)._process()
+            canvas.handle_draw({"type": "draw"})
+            kinds.append(canvas.last_draw)
+            assert np.array_equal(on_screen(fig), full_draw(fig)), (k, f)
+        MouseEvent("button_release_event", canvas, *b, button=1)._process()
+    assert panel.error is None
+    assert kinds.count("blit") >= len(kinds) - 2, kinds
+
+
+def test_3d_explorers_blit_a_step_with_a_fixed_view(live):
+    """The claim the canvas once could not make: a slider step of a 3-D explorer whose view
+    stays is blitted (it was drawn in full, 45-75 ms of kernel time a step)."""
     panel = l3.euler_explorer()
     control = panel.kwargs_widgets[0]
-    for value in (other_value(control), control.min):
+    panel.figure.canvas.handle_draw({"type": "draw"})
+    kinds = []
+    for value in (other_value(control), control.min, control.max, 0.0):
         control.value = value
-        assert panel.figure.canvas.last_draw == "full"
+        kinds.append(panel.figure.canvas.last_draw)
+        assert np.array_equal(on_screen(panel.figure), full_draw(panel.figure)), value
+    assert kinds[0] == "full" and kinds[1:] == ["blit"] * 3, kinds
 
 
 def _legend_over_a_moving_line():

@@ -14,9 +14,27 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
   (``copy_from_bbox``), then paints the front in paint order: the full draw's picture, since no
   background artist above a front one touches it.
 - **Blit.** :meth:`LiveCanvas.draw_changed` restores the kept background and paints only the
-  front, when that gives the full draw's picture: no limits, size, resolution, axes position or
-  set of artists changed, no 3-D axes, images or layout engine, no overlapping axes, figure texts
-  clear of the axes. An artist new to the front widens it (one full draw).
+  front, when that gives the full draw's picture: no limits, size, resolution, axes position,
+  set of artists or order of the background's artists changed, no images or layout engine, no
+  overlapping axes, figure texts clear of the axes. An artist new to the front widens it (one
+  full draw). A full draw also widens the front to every artist painted after a front one that
+  may touch it (a turned view or a new size moves every artist), so its picture is the plain
+  full draw's.
+- **3-D axes** (``Axes3D``) are blitted too while their view stays: elevation, azimuth, roll,
+  vertical axis, limits, box aspect, projection (type, focal length, distance) and the
+  projection matrix they give, axis and grid switches (a drag that turns the view, a zoom:
+  a full draw, whose background the next steps use). ``Axes3D.draw`` paints the axes' panes,
+  grid lines and axes (ticks, labels) before its other artists: background, while the view
+  stays (a change to one of its axes, or to the axes' patch: a full draw). Before each step's
+  decision the 3-D axes are projected as ``Axes3D.draw`` does (its projection matrix, each
+  collection's and patch's ``do_3d_projection``, and with ``computed_zorder`` their zorders
+  from the depth order, the nearest painted last), after the changed artists were found (a
+  projection marks an artist changed), so that the front is painted in the order the full
+  draw would use after the change, and a 3-D line's or collection's painted extent is that of
+  its new projection; a background whose own order changed (a background collection moved in
+  depth past another background artist) makes a full draw. A changed title of a 3-D axes whose
+  place matplotlib computes (``set_title`` without ``y``) is placed as ``Axes.draw`` would
+  (``_update_title_position``) before it is painted.
 - **Axes whose limits changed.** When only some axes' view limits changed (an acceleration
   panel whose limits follow its values), those axes are drawn anew, whole (background, ticks,
   labels), and the rest is blitted: in each such axes' region (where it paints, before and
@@ -26,7 +44,8 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
   background is kept again, and the front is painted as in a blit. This gives the full draw's
   picture when no other axes and no figure text paint in that region: the regions are checked
   against every other axes' tight bounding box and every figure text (else a full draw).
-  Otherwise (size, layout, a 3-D view) the figure is drawn in full.
+  Only 2-D axes are drawn anew so; otherwise (size, layout, a 3-D view) the figure is drawn
+  in full.
 - **Fast PNG.** Pictures (full or, as ipympl does, the difference to the last one) are encoded
   with zlib level 1 (PIL ``compress_level=1``): several times faster than the default level for
   a somewhat larger image, which a local browser receives at once.
@@ -45,6 +64,7 @@ from typing import Any
 import numpy as np
 from ipympl.backend_nbagg import Canvas
 from matplotlib.axis import Axis
+from matplotlib.collections import Collection
 from matplotlib.image import AxesImage
 from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from matplotlib.legend import Legend
@@ -52,6 +72,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.text import Text
 from matplotlib.transforms import Bbox
+from mpl_toolkits.mplot3d import art3d, proj3d
 from PIL import Image
 
 #: zlib level of the PNG pictures sent to the browser (1: fastest).
@@ -59,7 +80,9 @@ PNG_LEVEL = 1
 
 
 def paint_order(ax) -> list[Any]:
-    """The artists of a 2-D axes in the order ``Axes.draw`` paints them (after its patch)."""
+    """The artists of an axes in the order ``Axes.draw`` paints them (after its patch; a 3-D
+    axes paints its panes, grid lines and axes before them, and orders its collections and
+    patches by the zorders its last projection gave them: see :func:`project_3d`)."""
     artists = ax.get_children()
     artists.remove(ax.patch)
     if not (ax.axison and ax.get_frame_on()):
@@ -84,8 +107,12 @@ _EXTENTS = (Line2D, Text, Legend, Patch)
 
 
 def _extent(artist, renderer):
-    """The artist's painted extent in pixels, padded; None when it cannot be trusted."""
-    if not isinstance(artist, _EXTENTS):
+    """The artist's painted extent in pixels, padded; None when it cannot be trusted.
+
+    A 3-D line's extent is that of its last projection (:func:`project_3d` projects it); a
+    3-D text or patch places itself at its own draw: no extent.
+    """
+    if not isinstance(artist, _EXTENTS) or isinstance(artist, (art3d.Text3D, art3d.Patch3D)):
         return None
     if isinstance(artist, Text) and artist.get_bbox_patch() is not None:
         return None  # its box is painted beyond the text's extent
@@ -97,7 +124,8 @@ def _extent(artist, renderer):
     pad = PAD
     if isinstance(artist, (Line2D, Patch)):
         pad += (artist.get_linewidth() or 0.0) * artist.figure.dpi / 72.0
-    return box.padded(pad)
+    box = box.padded(pad)
+    return box if np.all(np.isfinite(box.extents)) else None
 
 
 def _placed_by_data(artist) -> bool:
@@ -120,6 +148,8 @@ def _may_touch(low, low_box, high, high_box) -> bool:
     )
     if plain_line:
         path = low.get_transform().transform_path(low.get_path())
+        if not np.all(np.isfinite(path.vertices)):
+            return True  # gaps (NaN): the bounding boxes overlap, which is enough
         grown = high_box.padded(PAD + low.get_linewidth() * low.figure.dpi / 72.0)
         return bool(path.intersects_bbox(grown, filled=False))
     return True
@@ -144,6 +174,58 @@ def _changed(artist) -> bool:
 
 def _is_3d(ax) -> bool:
     return getattr(ax, "name", "") == "3d"
+
+
+def view_3d(ax) -> tuple:
+    """What the projection of a 3-D axes depends on: elevation, azimuth, roll, vertical axis,
+    limits, box aspect, focal length (infinite: orthographic) and distance, the switches of its
+    axes and grid and of the depth order, and the projection matrix these give (``get_proj``)."""
+    return (
+        ax.elev,
+        ax.azim,
+        ax.roll,
+        ax._vertical_axis,
+        tuple(ax.get_w_lims()),
+        tuple(np.asarray(ax._box_aspect, dtype=float)),
+        ax._focal_length,
+        ax._dist,
+        ax._axis3don,
+        ax._draw_grid,
+        ax.computed_zorder,
+        ax.get_proj().tobytes(),
+    )
+
+
+def project_3d(ax) -> None:
+    """Project a 3-D axes as ``Axes3D.draw`` does before it paints: its projection matrix, then
+    each visible collection's and patch's ``do_3d_projection`` (with ``computed_zorder``, their
+    zorders in depth order: the farthest first, above the axes' grid), and each 3-D line's
+    2-D data (which ``Line3D.draw`` sets). The same state the full draw paints from, so that a
+    blit paints the front in the full draw's order and measures its new extents."""
+    ax.M = ax.get_proj()
+    ax.invM = np.linalg.inv(ax.M)
+    projected = [a for a in ax._children if isinstance(a, (Collection, Patch)) and a.get_visible()]
+    if ax.computed_zorder:
+        offset = max(axis.get_zorder() for axis in ax._axis_map.values()) + 1
+        collection_zorder = patch_zorder = offset
+        for artist in sorted(projected, key=lambda a: a.do_3d_projection(), reverse=True):
+            if isinstance(artist, Collection):
+                artist.zorder = collection_zorder
+                collection_zorder += 1
+            else:
+                artist.zorder = patch_zorder
+                patch_zorder += 1
+    else:
+        for artist in projected:
+            artist.do_3d_projection()
+    for line in ax.lines:
+        if isinstance(line, art3d.Line3D):
+            xs, ys, zs = line.get_data_3d()
+            if line._axlim_clip or np.any(art3d._scale_invalid_mask(xs, ys, zs, ax)):
+                line.set_data([np.nan], [np.nan])  # no extent: whatever it paints touches
+            else:
+                x2, y2, _, _ = proj3d._scale_proj_transform_clip(xs, ys, zs, ax)
+                line.set_data(x2, y2)
 
 
 def _region(ax, renderer, axis_box: Any = None):
@@ -224,7 +306,9 @@ class LiveCanvas(Canvas):
     # ----------------------------------------------------------------------------------------
 
     def _state(self) -> tuple:
-        """What a blit needs unchanged since the background was kept."""
+        """What a blit needs unchanged since the background was kept: per axes (by position)
+        its id, view limits, box, set of artists, the order of its background's artists and
+        (3-D) its view (:func:`view_3d`)."""
         fig = self.figure
         return (
             tuple(fig.bbox.bounds),
@@ -235,9 +319,12 @@ class LiveCanvas(Canvas):
                     id(ax),
                     tuple(ax.viewLim.bounds),
                     tuple(ax.bbox.bounds),
-                    tuple(map(id, paint_order(ax))),
+                    frozenset(map(id, order)),
+                    tuple(id(a) for a in order if id(a) not in self._front),
+                    view_3d(ax) if _is_3d(ax) else None,
                 )
                 for ax in fig.axes
+                for order in [paint_order(ax)]
             ),
         )
 
@@ -245,7 +332,7 @@ class LiveCanvas(Canvas):
         fig = self.figure
         if _layout_on_draw(fig) or fig.legends or fig.images or fig.subfigs:
             return False
-        if any(_is_3d(ax) or not ax.get_visible() for ax in fig.axes):
+        if any(not ax.get_visible() for ax in fig.axes):
             return False
         if any(isinstance(a, AxesImage) for ax in fig.axes for a in ax.get_children()):
             return False
@@ -254,8 +341,15 @@ class LiveCanvas(Canvas):
             return False
         return True
 
+    def _project(self) -> None:
+        """Project every 3-D axes (:func:`project_3d`)."""
+        for ax in self.figure.axes:
+            if _is_3d(ax):
+                project_3d(ax)
+
     def _settle(self) -> None:
         """Mark every artist drawn (invisible ones stay stale otherwise and would look changed)."""
+        self.figure.patch.stale = False
         for artist in self.figure.texts:
             for part in _parts(artist):
                 part.stale = False
@@ -272,18 +366,33 @@ class LiveCanvas(Canvas):
         texts = sorted(fig.texts, key=attrgetter("zorder"))
         return inside + [t for t in texts if id(t) in self._front]
 
+    def _plain_draw(self) -> None:
+        """The figure drawn as any canvas draws it, with nothing kept for a blit."""
+        self._background = None
+        self._key = None
+        super().draw()
+        self._settle()
+
     def draw(self) -> None:
-        """Draw the whole figure (keeping the background of the front artists) and send it."""
+        """Draw the whole figure (keeping the background of the front artists) and send it.
+
+        The front is first widened to every artist painted after a front one that may touch it
+        (extents and paint order as they are now), so that painting the background, then the
+        front, gives the plain full draw's picture.
+        """
         self.last_draw = "full"
         if not self._blit_possible():
-            self._background = None
-            self._key = None
-            super().draw()
-            self._settle()
+            self._plain_draw()
             return
-        front = self._front_in_order()
-        self._front = {id(a) for a in front}
+        self._project()
         self._extents = {}
+        need = self._close(set(self._front))
+        if need is None:
+            self._front = set()
+            self._plain_draw()
+            return
+        self._front = need
+        front = self._front_in_order()
         for artist in front:
             artist.set_animated(True)
         try:
@@ -298,10 +407,14 @@ class LiveCanvas(Canvas):
         finally:
             for artist in front:
                 artist.set_animated(False)
-        self._paint(front)
+        self._paint(self._front_in_order())  # the order the draw's projection gave
         self._key = self._state()
         self._axis_boxes = {}
-        self._regions = {id(ax): _region(ax, renderer, self._axis_box) for ax in self.figure.axes}
+        self._regions = {
+            id(ax): _region(ax, renderer, self._axis_box)
+            for ax in self.figure.axes
+            if not _is_3d(ax)  # only 2-D axes are drawn anew alone
+        }
         self._settle()
         self.manager.refresh_all()
 
@@ -310,12 +423,36 @@ class LiveCanvas(Canvas):
         for artist in artists:
             artist.draw(renderer)
 
-    def _needed_in_front(self) -> set[int] | None:
-        """The artists a blit must paint: the changed ones, and every other one painted after
-        (above) a front artist of its axes where the two may touch; None when a blit cannot
-        give the full draw's picture."""
+    def _changed_artists(self) -> set[int] | None:
+        """The artists (by id) an update changed, each axes' legend at ``loc="best"`` with
+        them when anything in its axes changed; None when a change needs a full draw (a
+        figure's or an axes' patch, or an axis of a 3-D axes, which ``Axes3D.draw`` paints
+        with its panes and grid before the other artists). Found before any projection,
+        which marks what it projects changed."""
+        if _changed(self.figure.patch):
+            return None
+        found: set[int] = set()
+        for ax in self.figure.axes:
+            if _changed(ax.patch):
+                return None
+            if _is_3d(ax) and any(_changed(axis) for axis in ax._axis_map.values()):
+                return None
+            order = paint_order(ax)
+            changed = [_changed(a) for a in order]
+            moved = any(changed)
+            for artist, change in zip(order, changed, strict=True):
+                if change or (moved and _placed_by_data(artist)):
+                    found.add(id(artist))
+        for text in self.figure.texts:
+            if text.get_visible() and _changed(text):
+                found.add(id(text))
+        return found
+
+    def _close(self, need: set[int]) -> set[int] | None:
+        """``need`` and every other artist painted after (above) one of them in its axes where
+        the two may touch; None when a blit cannot give the full draw's picture (a figure text
+        that may touch an axes or what its front paints)."""
         renderer = self.get_renderer()
-        need = set(self._front)
         extents = self._extents
 
         def extent(artist):
@@ -325,15 +462,8 @@ class LiveCanvas(Canvas):
             return extents[key]
 
         for ax in self.figure.axes:
-            order = paint_order(ax)
-            changed = [_changed(a) for a in order]
-            moved = any(changed)
-            for artist, change in zip(order, changed, strict=True):
-                if change or (moved and _placed_by_data(artist)):
-                    need.add(id(artist))
-                    extents.pop(id(artist), None)
             below: list[Any] = []
-            for artist in order:
+            for artist in paint_order(ax):
                 if not artist.get_visible():
                     continue
                 if id(artist) not in need:
@@ -345,7 +475,8 @@ class LiveCanvas(Canvas):
                 below.append(artist)
         # The figure's texts are painted after every axes: each must stay clear of the axes
         # (and of what their front artists paint outside them: an axis in the front, its ticks
-        # and labels, within its axes' region); a changed one joins the front.
+        # and labels, within its axes' region); a changed one is in the front already. What
+        # is clipped to its axes paints inside the axes' box, which is tested anyway.
         fronts = []
         for ax in self.figure.axes:
             for artist in paint_order(ax):
@@ -353,18 +484,36 @@ class LiveCanvas(Canvas):
                     box = extent(artist)
                     if box is None and isinstance(artist, Axis):
                         box = self._region_now(ax)
+                    if box is None and artist._fully_clipped_to_axes():
+                        continue
                     fronts.append(box)
         boxes = [ax.bbox for ax in self.figure.axes] + fronts
         for text in self.figure.texts:
             if not text.get_visible():
                 continue
-            if _changed(text):
-                extents.pop(id(text), None)
-                need.add(id(text))
             box = extent(text)
             if box is None or any(b is None or b.overlaps(box) for b in boxes):
                 return None
         return need
+
+    def _needed_in_front(self, changed: set[int]) -> set[int] | None:
+        """The artists a blit must paint: the front, the ``changed`` ones (their extents
+        measured anew), and every other one painted after (above) one of these in its axes
+        where the two may touch (:meth:`_close`)."""
+        for key in changed:
+            self._extents.pop(key, None)
+        return self._close(set(self._front) | changed)
+
+    def _place_titles(self) -> None:
+        """Place each changed title of a 3-D axes as ``Axes.draw`` would (unless its place was
+        given: ``set_title(..., y=...)``); a 2-D axes' title stays where it is drawn."""
+        renderer = self.get_renderer()
+        for ax in self.figure.axes:
+            if not _is_3d(ax) or ax._autotitlepos is False:
+                continue
+            titles = (ax.title, ax._left_title, ax._right_title)
+            if any(id(t) in self._front for t in titles):
+                ax._update_title_position(renderer)
 
     def _region_now(self, ax):
         """:func:`_region` of an axes, computed once per picture."""
@@ -393,8 +542,9 @@ class LiveCanvas(Canvas):
         return box
 
     def _limits_changed(self) -> list[Any] | None:
-        """The axes whose view limits alone changed since the background was kept (an empty
-        list: none); None when anything else a blit needs changed too."""
+        """The 2-D axes whose view limits alone changed since the background was kept (an
+        empty list: none); None when anything else a blit needs changed too (a 3-D axes'
+        limits or view among them)."""
         now, kept = self._state(), self._key
         if kept is None or now[:3] != kept[:3] or len(now[3]) != len(kept[3]):
             return None
@@ -402,7 +552,7 @@ class LiveCanvas(Canvas):
         for ax, new, old in zip(self.figure.axes, now[3], kept[3], strict=True):
             if new == old:
                 continue
-            if (new[0], new[2], new[3]) != (old[0], old[2], old[3]):
+            if _is_3d(ax) or new[:1] + new[2:] != old[:1] + old[2:]:
                 return None
             changed.append(ax)
         return changed
@@ -466,14 +616,23 @@ class LiveCanvas(Canvas):
         limits alone changed are drawn anew in their own regions, the rest blitted.
         """
         self._now = {}
-        changed = self._limits_changed()
-        if self._background is None or not self._blit_possible() or changed is None:
+        if self._background is None or not self._blit_possible():
             self.draw()  # the first picture, or one a blit cannot make
+            return
+        touched = self._changed_artists()
+        if touched is None:
+            self.draw()
+            return
+        self._project()
+        changed = self._limits_changed()
+        if changed is None:
+            self._front |= touched  # (what changed now will likely change again)
+            self.draw()
             return
         for ax in changed:  # what its artists paint moved with the limits
             for artist in paint_order(ax):
                 self._extents.pop(id(artist), None)
-        need = self._needed_in_front()
+        need = self._needed_in_front(touched)
         if need is None:
             self._front = set()
             self.draw()
@@ -483,6 +642,7 @@ class LiveCanvas(Canvas):
             self.draw()
             return
         self._png_is_old = True
+        self._place_titles()
         if changed:
             found = self._redraw_regions(changed)
             if found is None:
