@@ -25,7 +25,7 @@ from matplotlib.backend_bases import MouseEvent
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from PIL import Image
 
-from motionlib import curves, viz
+from motionlib import coaster, curves, viz
 from motionlib.viz import _explorer
 from motionlib.viz import arclength as l2
 from motionlib.viz import easing as l5
@@ -177,6 +177,9 @@ EXPLORERS = {
     "l4.flight_explorer": l4.flight_explorer,
     "l4.smoothing_explorer": l4.smoothing_explorer,
     "l4.path_editor": l4.path_editor,
+    "l4.ride_explorer": lambda: l4.ride_explorer(
+        coaster.Ride(coaster.closed_track(l4.COASTER_POINTS))
+    ),
     "l5.cubic_explorer": l5.cubic_explorer,
     "l5.sinusoidal_pieces_explorer": l5.sinusoidal_pieces_explorer,
     "l5.constant_acceleration_explorer": l5.constant_acceleration_explorer,
@@ -412,6 +415,7 @@ EXPLORERS_3D = [
     "l4.banking_explorer",
     "l4.flight_explorer",
     "l4.path_editor",
+    "l4.ride_explorer",
 ]
 
 

@@ -106,12 +106,40 @@ PAD = 3.0
 _EXTENTS = (Line2D, Text, Legend, Patch)
 
 
+def _collection_extent(artist) -> Bbox | None:
+    """A 3-D line or polygon collection's painted extent in pixels, padded: the box of its
+    projected paths' vertices (:func:`project_3d`) grown by its widest line; None when that
+    may not hold it (offsets, hatches, path effects, mitred joins, nothing to measure)."""
+    if artist.get_path_effects() or artist.get_hatch() is not None:
+        return None
+    if artist.get_joinstyle() not in (None, "round", "bevel"):
+        return None  # a mitre can reach far beyond the vertices
+    if np.any(artist.get_offsets() != 0) or not artist.get_transform().is_affine:
+        return None
+    paths = artist.get_paths()
+    if not paths:
+        return None
+    vertices = np.concatenate(
+        [np.ma.getdata(path.vertices).reshape(-1, 2) for path in paths]
+    )  # a masked vertex is not drawn: counting it too keeps the box a superset
+    vertices = artist.get_transform().transform(vertices)
+    vertices = vertices[np.all(np.isfinite(vertices), axis=1)]
+    if not len(vertices):
+        return None
+    widths = np.asarray(artist.get_linewidths(), dtype=float)
+    pad = PAD + (float(widths.max()) if widths.size else 0.0) * artist.figure.dpi / 72.0
+    return Bbox([vertices.min(axis=0), vertices.max(axis=0)]).padded(pad)
+
+
 def _extent(artist, renderer):
     """The artist's painted extent in pixels, padded; None when it cannot be trusted.
 
-    A 3-D line's extent is that of its last projection (:func:`project_3d` projects it); a
-    3-D text or patch places itself at its own draw: no extent.
+    A 3-D line's or line or polygon collection's extent is that of its last projection
+    (:func:`project_3d` projects it); a 3-D text or patch places itself at its own draw: no
+    extent.
     """
+    if isinstance(artist, (art3d.Line3DCollection, art3d.Poly3DCollection)):
+        return _collection_extent(artist)
     if not isinstance(artist, _EXTENTS) or isinstance(artist, (art3d.Text3D, art3d.Patch3D)):
         return None
     if isinstance(artist, Text) and artist.get_bbox_patch() is not None:
@@ -264,6 +292,36 @@ def _region(ax, renderer, axis_box: Any = None):
         boxes.append(artist.get_tightbbox(renderer))
     found = [b for b in boxes if b is not None and np.all(np.isfinite(b.extents))]
     return Bbox.union(found).padded(PAD)
+
+
+def _titles_at_top(ax, renderer) -> bool:
+    """Put an axes' titles where ``Axes._update_title_position`` (matplotlib 3.11) puts them
+    when nothing reaches above the axes, at ``y = 1`` of the axes, and say whether that is
+    where it puts them: no title text (it leaves them), or no top ticks or label, no twin,
+    child or aligned axes, no y offset text (what the axes' last draw left), the axes' top on
+    the figure, and no titled title starting below it. False: call it (it measures the axes'
+    axes anew, about 5 ms for a 3-D one)."""
+    titles = (ax.title, ax._left_title, ax._right_title)
+    if not any(t.get_text() for t in titles):
+        return True
+    fig = ax.get_figure(root=False)
+    if (
+        ax.child_axes
+        or len(ax._twinned_axes.get_siblings(ax)) > 1
+        or len(fig._align_label_groups["title"].get_siblings(ax)) > 1
+        or ax.xaxis.get_ticks_position() in ("top", "unknown")
+        or ax.xaxis.get_label_position() == "top"
+    ):
+        return False
+    offset = ax.yaxis.offsetText
+    if offset.get_visible() and offset.get_text():
+        return False
+    top = ax.spines.get("outline", ax).get_window_extent().ymax
+    if top < 0:
+        return False
+    for title in titles:
+        title.set_position((title.get_position()[0], 1.0))
+    return all(t.get_window_extent(renderer).ymin >= top for t in titles if t.get_text())
 
 
 def _title_places(ax) -> list[tuple[float, float]]:
@@ -506,13 +564,14 @@ class LiveCanvas(Canvas):
 
     def _place_titles(self) -> None:
         """Place each changed title of a 3-D axes as ``Axes.draw`` would (unless its place was
-        given: ``set_title(..., y=...)``); a 2-D axes' title stays where it is drawn."""
+        given: ``set_title(..., y=...)``; ``Axes3D.set_title`` puts it at 0.92, the draw at 1
+        or above what it would overlap); a 2-D axes' title stays where it is drawn."""
         renderer = self.get_renderer()
         for ax in self.figure.axes:
             if not _is_3d(ax) or ax._autotitlepos is False:
                 continue
             titles = (ax.title, ax._left_title, ax._right_title)
-            if any(id(t) in self._front for t in titles):
+            if any(id(t) in self._front for t in titles) and not _titles_at_top(ax, renderer):
                 ax._update_title_position(renderer)
 
     def _region_now(self, ax):
