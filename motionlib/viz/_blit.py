@@ -450,6 +450,13 @@ class LiveCanvas(Canvas):
             self._plain_draw()
             return
         self._front = need
+        # An axis' tight box stays measured while the axis has not changed (its stale flag,
+        # which the draw clears: read it now) and its key holds (:meth:`_axis_box`); a 3-D
+        # axes' axes are measured anew (their boxes follow the view).
+        for ax in self.figure.axes:
+            for axis in ax._axis_map.values():
+                if axis.stale or _is_3d(ax):
+                    self._axis_boxes.pop(id(axis), None)
         front = self._front_in_order()
         for artist in front:
             artist.set_animated(True)
@@ -467,7 +474,6 @@ class LiveCanvas(Canvas):
                 artist.set_animated(False)
         self._paint(self._front_in_order())  # the order the draw's projection gave
         self._key = self._state()
-        self._axis_boxes = {}
         self._regions = {
             id(ax): _region(ax, renderer, self._axis_box)
             for ax in self.figure.axes
