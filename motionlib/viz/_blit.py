@@ -1,4 +1,4 @@
-"""A live canvas that answers a slider step quickly: blitting of 2-D axes and a fast PNG.
+"""A live canvas that answers a slider step quickly: blitting of 2-D and 3-D axes, a fast PNG.
 
 A slider step of a live explorer changes the data of a few artists. Drawing the whole figure
 again re-renders everything else too (tick labels, legends, titles: most of the cost), and
@@ -21,8 +21,8 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
   may touch it (a turned view or a new size moves every artist), so its picture is the plain
   full draw's.
 - **3-D axes** (``Axes3D``) are blitted too while their view stays: elevation, azimuth, roll,
-  vertical axis, limits, box aspect, projection (type, focal length, distance) and the
-  projection matrix they give, axis and grid switches (a drag that turns the view, a zoom:
+  vertical axis, limits, box aspect, projection (focal length, infinite for orthographic, and
+  distance) and the projection matrix they give, axis and grid switches (a drag that turns the view, a zoom:
   a full draw, whose background the next steps use). ``Axes3D.draw`` paints the axes' panes,
   grid lines and axes (ticks, labels) before its other artists: background, while the view
   stays (a change to one of its axes, or to the axes' patch: a full draw). Before each step's
@@ -34,7 +34,8 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
   its new projection; a background whose own order changed (a background collection moved in
   depth past another background artist) makes a full draw. A changed title of a 3-D axes whose
   place matplotlib computes (``set_title`` without ``y``) is placed as ``Axes.draw`` would
-  (``_update_title_position``) before it is painted.
+  before it is painted: at the top of the axes when nothing reaches above it (checked without
+  measuring the axes: :func:`_titles_at_top`), else by ``_update_title_position`` itself.
 - **Axes whose limits changed.** When only some axes' view limits changed (an acceleration
   panel whose limits follow its values), those axes are drawn anew, whole (background, ticks,
   labels), and the rest is blitted: in each such axes' region (where it paints, before and
@@ -330,7 +331,8 @@ def _title_places(ax) -> list[tuple[float, float]]:
 
 
 class LiveCanvas(Canvas):
-    """An ipympl canvas that blits 2-D slider steps and sends fast-compressed PNGs.
+    """An ipympl canvas that blits slider steps (2-D, and 3-D with a fixed view) and sends
+    fast-compressed PNGs.
 
     ``draw()`` is a full draw that also keeps the background; ``draw_changed()`` is what a live
     explorer calls after ``update``: a blit when it gives the full draw's picture, else a full
@@ -541,6 +543,9 @@ class LiveCanvas(Canvas):
         # (and of what their front artists paint outside them: an axis in the front, its ticks
         # and labels, within its axes' region); a changed one is in the front already. What
         # is clipped to its axes paints inside the axes' box, which is tested anyway.
+        texts = [text for text in self.figure.texts if text.get_visible()]
+        if not texts:
+            return need
         fronts = []
         for ax in self.figure.axes:
             for artist in paint_order(ax):
@@ -552,9 +557,7 @@ class LiveCanvas(Canvas):
                         continue
                     fronts.append(box)
         boxes = [ax.bbox for ax in self.figure.axes] + fronts
-        for text in self.figure.texts:
-            if not text.get_visible():
-                continue
+        for text in texts:
             box = extent(text)
             if box is None or any(b is None or b.overlaps(box) for b in boxes):
                 return None
