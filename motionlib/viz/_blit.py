@@ -1,4 +1,4 @@
-"""A live canvas that answers a slider step quickly: blitting of 2-D axes and a fast PNG.
+"""A live canvas that answers a slider step quickly: blitting of 2-D and 3-D axes, a fast PNG.
 
 A slider step of a live explorer changes the data of a few artists. Drawing the whole figure
 again re-renders everything else too (tick labels, legends, titles: most of the cost), and
@@ -14,9 +14,28 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
   (``copy_from_bbox``), then paints the front in paint order: the full draw's picture, since no
   background artist above a front one touches it.
 - **Blit.** :meth:`LiveCanvas.draw_changed` restores the kept background and paints only the
-  front, when that gives the full draw's picture: no limits, size, resolution, axes position or
-  set of artists changed, no 3-D axes, images or layout engine, no overlapping axes, figure texts
-  clear of the axes. An artist new to the front widens it (one full draw).
+  front, when that gives the full draw's picture: no limits, size, resolution, axes position,
+  set of artists or order of the background's artists changed, no images or layout engine, no
+  overlapping axes, figure texts clear of the axes. An artist new to the front widens it (one
+  full draw). A full draw also widens the front to every artist painted after a front one that
+  may touch it (a turned view or a new size moves every artist), so its picture is the plain
+  full draw's.
+- **3-D axes** (``Axes3D``) are blitted too while their view stays: elevation, azimuth, roll,
+  vertical axis, limits, box aspect, projection (focal length, infinite for orthographic, and
+  distance) and the projection matrix they give, axis and grid switches (a drag that turns the view, a zoom:
+  a full draw, whose background the next steps use). ``Axes3D.draw`` paints the axes' panes,
+  grid lines and axes (ticks, labels) before its other artists: background, while the view
+  stays (a change to one of its axes, or to the axes' patch: a full draw). Before each step's
+  decision the 3-D axes are projected as ``Axes3D.draw`` does (its projection matrix, each
+  collection's and patch's ``do_3d_projection``, and with ``computed_zorder`` their zorders
+  from the depth order, the nearest painted last), after the changed artists were found (a
+  projection marks an artist changed), so that the front is painted in the order the full
+  draw would use after the change, and a 3-D line's or collection's painted extent is that of
+  its new projection; a background whose own order changed (a background collection moved in
+  depth past another background artist) makes a full draw. A changed title of a 3-D axes whose
+  place matplotlib computes (``set_title`` without ``y``) is placed as ``Axes.draw`` would
+  before it is painted: at the top of the axes when nothing reaches above it (checked without
+  measuring the axes: :func:`_titles_at_top`), else by ``_update_title_position`` itself.
 - **Axes whose limits changed.** When only some axes' view limits changed (an acceleration
   panel whose limits follow its values), those axes are drawn anew, whole (background, ticks,
   labels), and the rest is blitted: in each such axes' region (where it paints, before and
@@ -26,7 +45,8 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
   background is kept again, and the front is painted as in a blit. This gives the full draw's
   picture when no other axes and no figure text paint in that region: the regions are checked
   against every other axes' tight bounding box and every figure text (else a full draw).
-  Otherwise (size, layout, a 3-D view) the figure is drawn in full.
+  Only 2-D axes are drawn anew so; otherwise (size, layout, a 3-D view) the figure is drawn
+  in full.
 - **Fast PNG.** Pictures (full or, as ipympl does, the difference to the last one) are encoded
   with zlib level 1 (PIL ``compress_level=1``): several times faster than the default level for
   a somewhat larger image, which a local browser receives at once.
@@ -45,6 +65,7 @@ from typing import Any
 import numpy as np
 from ipympl.backend_nbagg import Canvas
 from matplotlib.axis import Axis
+from matplotlib.collections import Collection
 from matplotlib.image import AxesImage
 from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from matplotlib.legend import Legend
@@ -52,6 +73,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.text import Text
 from matplotlib.transforms import Bbox
+from mpl_toolkits.mplot3d import art3d, proj3d
 from PIL import Image
 
 #: zlib level of the PNG pictures sent to the browser (1: fastest).
@@ -59,7 +81,9 @@ PNG_LEVEL = 1
 
 
 def paint_order(ax) -> list[Any]:
-    """The artists of a 2-D axes in the order ``Axes.draw`` paints them (after its patch)."""
+    """The artists of an axes in the order ``Axes.draw`` paints them (after its patch; a 3-D
+    axes paints its panes, grid lines and axes before them, and orders its collections and
+    patches by the zorders its last projection gave them: see :func:`project_3d`)."""
     artists = ax.get_children()
     artists.remove(ax.patch)
     if not (ax.axison and ax.get_frame_on()):
@@ -83,9 +107,41 @@ PAD = 3.0
 _EXTENTS = (Line2D, Text, Legend, Patch)
 
 
+def _collection_extent(artist) -> Bbox | None:
+    """A 3-D line or polygon collection's painted extent in pixels, padded: the box of its
+    projected paths' vertices (:func:`project_3d`) grown by its widest line; None when that
+    may not hold it (offsets, hatches, path effects, mitred joins, nothing to measure)."""
+    if artist.get_path_effects() or artist.get_hatch() is not None:
+        return None
+    if artist.get_joinstyle() not in (None, "round", "bevel"):
+        return None  # a mitre can reach far beyond the vertices
+    if np.any(artist.get_offsets() != 0) or not artist.get_transform().is_affine:
+        return None
+    paths = artist.get_paths()
+    if not paths:
+        return None
+    vertices = np.concatenate(
+        [np.ma.getdata(path.vertices).reshape(-1, 2) for path in paths]
+    )  # a masked vertex is not drawn: counting it too keeps the box a superset
+    vertices = artist.get_transform().transform(vertices)
+    vertices = vertices[np.all(np.isfinite(vertices), axis=1)]
+    if not len(vertices):
+        return None
+    widths = np.asarray(artist.get_linewidths(), dtype=float)
+    pad = PAD + (float(widths.max()) if widths.size else 0.0) * artist.figure.dpi / 72.0
+    return Bbox([vertices.min(axis=0), vertices.max(axis=0)]).padded(pad)
+
+
 def _extent(artist, renderer):
-    """The artist's painted extent in pixels, padded; None when it cannot be trusted."""
-    if not isinstance(artist, _EXTENTS):
+    """The artist's painted extent in pixels, padded; None when it cannot be trusted.
+
+    A 3-D line's or line or polygon collection's extent is that of its last projection
+    (:func:`project_3d` projects it); a 3-D text or patch places itself at its own draw: no
+    extent.
+    """
+    if isinstance(artist, (art3d.Line3DCollection, art3d.Poly3DCollection)):
+        return _collection_extent(artist)
+    if not isinstance(artist, _EXTENTS) or isinstance(artist, (art3d.Text3D, art3d.Patch3D)):
         return None
     if isinstance(artist, Text) and artist.get_bbox_patch() is not None:
         return None  # its box is painted beyond the text's extent
@@ -97,7 +153,8 @@ def _extent(artist, renderer):
     pad = PAD
     if isinstance(artist, (Line2D, Patch)):
         pad += (artist.get_linewidth() or 0.0) * artist.figure.dpi / 72.0
-    return box.padded(pad)
+    box = box.padded(pad)
+    return box if np.all(np.isfinite(box.extents)) else None
 
 
 def _placed_by_data(artist) -> bool:
@@ -120,6 +177,8 @@ def _may_touch(low, low_box, high, high_box) -> bool:
     )
     if plain_line:
         path = low.get_transform().transform_path(low.get_path())
+        if not np.all(np.isfinite(path.vertices)):
+            return True  # gaps (NaN): the bounding boxes overlap, which is enough
         grown = high_box.padded(PAD + low.get_linewidth() * low.figure.dpi / 72.0)
         return bool(path.intersects_bbox(grown, filled=False))
     return True
@@ -144,6 +203,58 @@ def _changed(artist) -> bool:
 
 def _is_3d(ax) -> bool:
     return getattr(ax, "name", "") == "3d"
+
+
+def view_3d(ax) -> tuple:
+    """What the projection of a 3-D axes depends on: elevation, azimuth, roll, vertical axis,
+    limits, box aspect, focal length (infinite: orthographic) and distance, the switches of its
+    axes and grid and of the depth order, and the projection matrix these give (``get_proj``)."""
+    return (
+        ax.elev,
+        ax.azim,
+        ax.roll,
+        ax._vertical_axis,
+        tuple(ax.get_w_lims()),
+        tuple(np.asarray(ax._box_aspect, dtype=float)),
+        ax._focal_length,
+        ax._dist,
+        ax._axis3don,
+        ax._draw_grid,
+        ax.computed_zorder,
+        ax.get_proj().tobytes(),
+    )
+
+
+def project_3d(ax) -> None:
+    """Project a 3-D axes as ``Axes3D.draw`` does before it paints: its projection matrix, then
+    each visible collection's and patch's ``do_3d_projection`` (with ``computed_zorder``, their
+    zorders in depth order: the farthest first, above the axes' grid), and each 3-D line's
+    2-D data (which ``Line3D.draw`` sets). The same state the full draw paints from, so that a
+    blit paints the front in the full draw's order and measures its new extents."""
+    ax.M = ax.get_proj()
+    ax.invM = np.linalg.inv(ax.M)
+    projected = [a for a in ax._children if isinstance(a, (Collection, Patch)) and a.get_visible()]
+    if ax.computed_zorder:
+        offset = max(axis.get_zorder() for axis in ax._axis_map.values()) + 1
+        collection_zorder = patch_zorder = offset
+        for artist in sorted(projected, key=lambda a: a.do_3d_projection(), reverse=True):
+            if isinstance(artist, Collection):
+                artist.zorder = collection_zorder
+                collection_zorder += 1
+            else:
+                artist.zorder = patch_zorder
+                patch_zorder += 1
+    else:
+        for artist in projected:
+            artist.do_3d_projection()
+    for line in ax.lines:
+        if isinstance(line, art3d.Line3D):
+            xs, ys, zs = line.get_data_3d()
+            if line._axlim_clip or np.any(art3d._scale_invalid_mask(xs, ys, zs, ax)):
+                line.set_data([np.nan], [np.nan])  # no extent: whatever it paints touches
+            else:
+                x2, y2, _, _ = proj3d._scale_proj_transform_clip(xs, ys, zs, ax)
+                line.set_data(x2, y2)
 
 
 def _region(ax, renderer, axis_box: Any = None):
@@ -184,13 +295,44 @@ def _region(ax, renderer, axis_box: Any = None):
     return Bbox.union(found).padded(PAD)
 
 
+def _titles_at_top(ax, renderer) -> bool:
+    """Put an axes' titles where ``Axes._update_title_position`` (matplotlib 3.11) puts them
+    when nothing reaches above the axes, at ``y = 1`` of the axes, and say whether that is
+    where it puts them: no title text (it leaves them), or no top ticks or label, no twin,
+    child or aligned axes, no y offset text (what the axes' last draw left), the axes' top on
+    the figure, and no titled title starting below it. False: call it (it measures the axes'
+    axes anew, about 5 ms for a 3-D one)."""
+    titles = (ax.title, ax._left_title, ax._right_title)
+    if not any(t.get_text() for t in titles):
+        return True
+    fig = ax.get_figure(root=False)
+    if (
+        ax.child_axes
+        or len(ax._twinned_axes.get_siblings(ax)) > 1
+        or len(fig._align_label_groups["title"].get_siblings(ax)) > 1
+        or ax.xaxis.get_ticks_position() in ("top", "unknown")
+        or ax.xaxis.get_label_position() == "top"
+    ):
+        return False
+    offset = ax.yaxis.offsetText
+    if offset.get_visible() and offset.get_text():
+        return False
+    top = ax.spines.get("outline", ax).get_window_extent().ymax
+    if top < 0:
+        return False
+    for title in titles:
+        title.set_position((title.get_position()[0], 1.0))
+    return all(t.get_window_extent(renderer).ymin >= top for t in titles if t.get_text())
+
+
 def _title_places(ax) -> list[tuple[float, float]]:
     """Where an axes' titles are (``Axes.draw`` places them anew, above top ticks)."""
     return [tuple(t.get_position()) for t in (ax.title, ax._left_title, ax._right_title)]
 
 
 class LiveCanvas(Canvas):
-    """An ipympl canvas that blits 2-D slider steps and sends fast-compressed PNGs.
+    """An ipympl canvas that blits slider steps (2-D, and 3-D with a fixed view) and sends
+    fast-compressed PNGs.
 
     ``draw()`` is a full draw that also keeps the background; ``draw_changed()`` is what a live
     explorer calls after ``update``: a blit when it gives the full draw's picture, else a full
@@ -224,7 +366,9 @@ class LiveCanvas(Canvas):
     # ----------------------------------------------------------------------------------------
 
     def _state(self) -> tuple:
-        """What a blit needs unchanged since the background was kept."""
+        """What a blit needs unchanged since the background was kept: per axes (by position)
+        its id, view limits, box, set of artists, the order of its background's artists and
+        (3-D) its view (:func:`view_3d`)."""
         fig = self.figure
         return (
             tuple(fig.bbox.bounds),
@@ -235,9 +379,12 @@ class LiveCanvas(Canvas):
                     id(ax),
                     tuple(ax.viewLim.bounds),
                     tuple(ax.bbox.bounds),
-                    tuple(map(id, paint_order(ax))),
+                    frozenset(map(id, order)),
+                    tuple(id(a) for a in order if id(a) not in self._front),
+                    view_3d(ax) if _is_3d(ax) else None,
                 )
                 for ax in fig.axes
+                for order in [paint_order(ax)]
             ),
         )
 
@@ -245,7 +392,7 @@ class LiveCanvas(Canvas):
         fig = self.figure
         if _layout_on_draw(fig) or fig.legends or fig.images or fig.subfigs:
             return False
-        if any(_is_3d(ax) or not ax.get_visible() for ax in fig.axes):
+        if any(not ax.get_visible() for ax in fig.axes):
             return False
         if any(isinstance(a, AxesImage) for ax in fig.axes for a in ax.get_children()):
             return False
@@ -254,8 +401,15 @@ class LiveCanvas(Canvas):
             return False
         return True
 
+    def _project(self) -> None:
+        """Project every 3-D axes (:func:`project_3d`)."""
+        for ax in self.figure.axes:
+            if _is_3d(ax):
+                project_3d(ax)
+
     def _settle(self) -> None:
         """Mark every artist drawn (invisible ones stay stale otherwise and would look changed)."""
+        self.figure.patch.stale = False
         for artist in self.figure.texts:
             for part in _parts(artist):
                 part.stale = False
@@ -272,18 +426,40 @@ class LiveCanvas(Canvas):
         texts = sorted(fig.texts, key=attrgetter("zorder"))
         return inside + [t for t in texts if id(t) in self._front]
 
+    def _plain_draw(self) -> None:
+        """The figure drawn as any canvas draws it, with nothing kept for a blit."""
+        self._background = None
+        self._key = None
+        super().draw()
+        self._settle()
+
     def draw(self) -> None:
-        """Draw the whole figure (keeping the background of the front artists) and send it."""
+        """Draw the whole figure (keeping the background of the front artists) and send it.
+
+        The front is first widened to every artist painted after a front one that may touch it
+        (extents and paint order as they are now), so that painting the background, then the
+        front, gives the plain full draw's picture.
+        """
         self.last_draw = "full"
         if not self._blit_possible():
-            self._background = None
-            self._key = None
-            super().draw()
-            self._settle()
+            self._plain_draw()
             return
-        front = self._front_in_order()
-        self._front = {id(a) for a in front}
+        self._project()
         self._extents = {}
+        need = self._close(set(self._front))
+        if need is None:
+            self._front = set()
+            self._plain_draw()
+            return
+        self._front = need
+        # An axis' tight box stays measured while the axis has not changed (its stale flag,
+        # which the draw clears: read it now) and its key holds (:meth:`_axis_box`); a 3-D
+        # axes' axes are measured anew (their boxes follow the view).
+        for ax in self.figure.axes:
+            for axis in ax._axis_map.values():
+                if axis.stale or _is_3d(ax):
+                    self._axis_boxes.pop(id(axis), None)
+        front = self._front_in_order()
         for artist in front:
             artist.set_animated(True)
         try:
@@ -298,10 +474,13 @@ class LiveCanvas(Canvas):
         finally:
             for artist in front:
                 artist.set_animated(False)
-        self._paint(front)
+        self._paint(self._front_in_order())  # the order the draw's projection gave
         self._key = self._state()
-        self._axis_boxes = {}
-        self._regions = {id(ax): _region(ax, renderer, self._axis_box) for ax in self.figure.axes}
+        self._regions = {
+            id(ax): _region(ax, renderer, self._axis_box)
+            for ax in self.figure.axes
+            if not _is_3d(ax)  # only 2-D axes are drawn anew alone
+        }
         self._settle()
         self.manager.refresh_all()
 
@@ -310,12 +489,36 @@ class LiveCanvas(Canvas):
         for artist in artists:
             artist.draw(renderer)
 
-    def _needed_in_front(self) -> set[int] | None:
-        """The artists a blit must paint: the changed ones, and every other one painted after
-        (above) a front artist of its axes where the two may touch; None when a blit cannot
-        give the full draw's picture."""
+    def _changed_artists(self) -> set[int] | None:
+        """The artists (by id) an update changed, each axes' legend at ``loc="best"`` with
+        them when anything in its axes changed; None when a change needs a full draw (a
+        figure's or an axes' patch, or an axis of a 3-D axes, which ``Axes3D.draw`` paints
+        with its panes and grid before the other artists). Found before any projection,
+        which marks what it projects changed."""
+        if _changed(self.figure.patch):
+            return None
+        found: set[int] = set()
+        for ax in self.figure.axes:
+            if _changed(ax.patch):
+                return None
+            if _is_3d(ax) and any(_changed(axis) for axis in ax._axis_map.values()):
+                return None
+            order = paint_order(ax)
+            changed = [_changed(a) for a in order]
+            moved = any(changed)
+            for artist, change in zip(order, changed, strict=True):
+                if change or (moved and _placed_by_data(artist)):
+                    found.add(id(artist))
+        for text in self.figure.texts:
+            if text.get_visible() and _changed(text):
+                found.add(id(text))
+        return found
+
+    def _close(self, need: set[int]) -> set[int] | None:
+        """``need`` and every other artist painted after (above) one of them in its axes where
+        the two may touch; None when a blit cannot give the full draw's picture (a figure text
+        that may touch an axes or what its front paints)."""
         renderer = self.get_renderer()
-        need = set(self._front)
         extents = self._extents
 
         def extent(artist):
@@ -325,15 +528,8 @@ class LiveCanvas(Canvas):
             return extents[key]
 
         for ax in self.figure.axes:
-            order = paint_order(ax)
-            changed = [_changed(a) for a in order]
-            moved = any(changed)
-            for artist, change in zip(order, changed, strict=True):
-                if change or (moved and _placed_by_data(artist)):
-                    need.add(id(artist))
-                    extents.pop(id(artist), None)
             below: list[Any] = []
-            for artist in order:
+            for artist in paint_order(ax):
                 if not artist.get_visible():
                     continue
                 if id(artist) not in need:
@@ -345,7 +541,11 @@ class LiveCanvas(Canvas):
                 below.append(artist)
         # The figure's texts are painted after every axes: each must stay clear of the axes
         # (and of what their front artists paint outside them: an axis in the front, its ticks
-        # and labels, within its axes' region); a changed one joins the front.
+        # and labels, within its axes' region); a changed one is in the front already. What
+        # is clipped to its axes paints inside the axes' box, which is tested anyway.
+        texts = [text for text in self.figure.texts if text.get_visible()]
+        if not texts:
+            return need
         fronts = []
         for ax in self.figure.axes:
             for artist in paint_order(ax):
@@ -353,18 +553,35 @@ class LiveCanvas(Canvas):
                     box = extent(artist)
                     if box is None and isinstance(artist, Axis):
                         box = self._region_now(ax)
+                    if box is None and artist._fully_clipped_to_axes():
+                        continue
                     fronts.append(box)
         boxes = [ax.bbox for ax in self.figure.axes] + fronts
-        for text in self.figure.texts:
-            if not text.get_visible():
-                continue
-            if _changed(text):
-                extents.pop(id(text), None)
-                need.add(id(text))
+        for text in texts:
             box = extent(text)
             if box is None or any(b is None or b.overlaps(box) for b in boxes):
                 return None
         return need
+
+    def _needed_in_front(self, changed: set[int]) -> set[int] | None:
+        """The artists a blit must paint: the front, the ``changed`` ones (their extents
+        measured anew), and every other one painted after (above) one of these in its axes
+        where the two may touch (:meth:`_close`)."""
+        for key in changed:
+            self._extents.pop(key, None)
+        return self._close(set(self._front) | changed)
+
+    def _place_titles(self) -> None:
+        """Place each changed title of a 3-D axes as ``Axes.draw`` would (unless its place was
+        given: ``set_title(..., y=...)``; ``Axes3D.set_title`` puts it at 0.92, the draw at 1
+        or above what it would overlap); a 2-D axes' title stays where it is drawn."""
+        renderer = self.get_renderer()
+        for ax in self.figure.axes:
+            if not _is_3d(ax) or ax._autotitlepos is False:
+                continue
+            titles = (ax.title, ax._left_title, ax._right_title)
+            if any(id(t) in self._front for t in titles) and not _titles_at_top(ax, renderer):
+                ax._update_title_position(renderer)
 
     def _region_now(self, ax):
         """:func:`_region` of an axes, computed once per picture."""
@@ -393,8 +610,9 @@ class LiveCanvas(Canvas):
         return box
 
     def _limits_changed(self) -> list[Any] | None:
-        """The axes whose view limits alone changed since the background was kept (an empty
-        list: none); None when anything else a blit needs changed too."""
+        """The 2-D axes whose view limits alone changed since the background was kept (an
+        empty list: none); None when anything else a blit needs changed too (a 3-D axes'
+        limits or view among them)."""
         now, kept = self._state(), self._key
         if kept is None or now[:3] != kept[:3] or len(now[3]) != len(kept[3]):
             return None
@@ -402,7 +620,7 @@ class LiveCanvas(Canvas):
         for ax, new, old in zip(self.figure.axes, now[3], kept[3], strict=True):
             if new == old:
                 continue
-            if (new[0], new[2], new[3]) != (old[0], old[2], old[3]):
+            if _is_3d(ax) or new[:1] + new[2:] != old[:1] + old[2:]:
                 return None
             changed.append(ax)
         return changed
@@ -466,14 +684,23 @@ class LiveCanvas(Canvas):
         limits alone changed are drawn anew in their own regions, the rest blitted.
         """
         self._now = {}
-        changed = self._limits_changed()
-        if self._background is None or not self._blit_possible() or changed is None:
+        if self._background is None or not self._blit_possible():
             self.draw()  # the first picture, or one a blit cannot make
+            return
+        touched = self._changed_artists()
+        if touched is None:
+            self.draw()
+            return
+        self._project()
+        changed = self._limits_changed()
+        if changed is None:
+            self._front |= touched  # (what changed now will likely change again)
+            self.draw()
             return
         for ax in changed:  # what its artists paint moved with the limits
             for artist in paint_order(ax):
                 self._extents.pop(id(artist), None)
-        need = self._needed_in_front()
+        need = self._needed_in_front(touched)
         if need is None:
             self._front = set()
             self.draw()
@@ -483,6 +710,7 @@ class LiveCanvas(Canvas):
             self.draw()
             return
         self._png_is_old = True
+        self._place_titles()
         if changed:
             found = self._redraw_regions(changed)
             if found is None:
