@@ -85,9 +85,18 @@ def sent(fig):
     return np.asarray(fig.canvas.buffer_rgba()).copy()
 
 
-def check_live_matches_static(make, monkeypatch, often="blit"):
-    """Live, after each step of a run of slider changes (every control to a nearby value, to
-    its maximum, to its minimum, then every one back), the picture the one figure updated in
+def walk_values(control) -> list:
+    """A control's values for a walk: a nearby value, its maximum and its minimum (a menu:
+    each of its other options, then its own)."""
+    if hasattr(control, "options"):
+        values = [o[1] if isinstance(o, tuple) else o for o in control.options]
+        return values[control.index + 1 :] + values[: control.index]
+    return [other_value(control), control.max, control.min]
+
+
+def check_live_matches_static(make, monkeypatch, often="blit") -> list[str]:
+    """Live, after each step of a run of control changes (every control through
+    :func:`walk_values`, then every one back), the picture the one figure updated in
     place sent (however the live canvas made it: a blit, the axes whose limits changed drawn
     anew, a full draw) is exactly the picture the static path draws afresh (a new figure, one
     update) for the same values: no earlier value leaves a trace (stale limits, labels or
@@ -98,10 +107,10 @@ def check_live_matches_static(make, monkeypatch, often="blit"):
     (``fig.canvas.last_draw``): ``"blit"`` (only the changed artists painted over the saved
     background), ``"axes"`` (for an explorer whose axis limits follow the values: only the axes
     whose limits changed drawn anew), or ``"full"``. The first steps, and those that change
-    the figure's layout, are drawn in full."""
+    the figure's layout, are drawn in full. Returns how each picture was made."""
     monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)  # keep the static figure
     try:
-        _compare_live_with_static(make, monkeypatch, often)
+        return _compare_live_with_static(make, monkeypatch, often)
     finally:
         plt.close("all")
         # Importing ipympl's canvas makes it pyplot's backend; the tests draw with Agg.
@@ -114,7 +123,8 @@ def _compare_live_with_static(make, monkeypatch, often):
     panel = make()
     fig = panel.figure
     assert type(fig.canvas).__name__ == "LiveCanvas", type(fig.canvas)
-    steps = [(c, v) for c in panel.kwargs_widgets for v in (other_value(c), c.max, c.min)]
+    fig.canvas.handle_draw({"type": "draw"})  # the browser asks for the first picture
+    steps = [(c, v) for c in panel.kwargs_widgets for v in walk_values(c)]
     steps += [(c, c.value) for c in panel.kwargs_widgets]
     kinds = []
     for control, value in steps:
@@ -138,3 +148,4 @@ def _compare_live_with_static(make, monkeypatch, often):
         differing = np.count_nonzero(np.any(after != live, axis=2))
         assert differing == 0, f"{control.description} = {value}: {differing} pixels differ"
     assert kinds.count(often) >= len(steps) // 4, kinds
+    return kinds

@@ -20,7 +20,7 @@ import ipywidgets as widgets
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from _viztools import other_value
+from _viztools import check_live_matches_static, other_value
 from matplotlib.backend_bases import MouseEvent
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from PIL import Image
@@ -419,66 +419,13 @@ EXPLORERS_3D = [
 ]
 
 
-def _walk(control) -> list:
-    """A control's values for a walk: a nearby value, its maximum and its minimum (a menu:
-    each of its other options, then its own)."""
-    if isinstance(control, widgets.Dropdown):
-        options = list(control.options)
-        i = options.index(control.value)
-        return options[i + 1 :] + options[:i]
-    return [other_value(control), control.max, control.min]
-
-
-def _check_live_walk_matches_static(make, monkeypatch) -> list[str]:
-    """``_viztools.check_live_matches_static`` for explorers with menus too: after each step
-    of a walk (every control through :func:`_walk`, then every one back), the picture the
-    live figure sent equals the picture a fresh static figure draws for the same values, and
-    so does the live figure's own full draw. Returns how each picture was made."""
-    monkeypatch.setattr(plt, "show", lambda *args, **kwargs: None)  # keep the static figure
-    try:
-        monkeypatch.setenv("MOTIONLIB_VIZ", "live")
-        plt.close("all")
-        panel = make()
-        fig = panel.figure
-        assert type(fig.canvas).__name__ == "LiveCanvas", type(fig.canvas)
-        fig.canvas.handle_draw({"type": "draw"})  # the browser asks for the first picture
-        steps = [(c, v) for c in panel.kwargs_widgets for v in _walk(c)]
-        steps += [(c, c.value) for c in panel.kwargs_widgets]
-        kinds = []
-        for control, value in steps:
-            monkeypatch.setenv("MOTIONLIB_VIZ", "live")
-            control.value = value
-            assert panel.error is None, f"{control.description}: {panel.error}"
-            shown, how = on_screen(fig), fig.canvas.last_draw
-            kinds.append(how)
-            live = full_draw(fig)
-            monkeypatch.setenv("MOTIONLIB_VIZ", "static")
-            static = make()
-            plt.close("all")
-            static.f(**panel.kwargs)
-            fresh = plt.gcf()
-            fresh.set_dpi(fig.dpi)
-            after = pixels(fresh)
-            plt.close(fresh)
-            assert after.shape == live.shape == shown.shape, control.description
-            where = f"{control.description} = {value} ({how})"
-            differing = np.count_nonzero(np.any(after != shown, axis=2))
-            assert differing == 0, f"{where}: {differing} pixels sent differ from the static"
-            differing = np.count_nonzero(np.any(after != live, axis=2))
-            assert differing == 0, f"{where}: {differing} pixels of the full draw differ"
-        return kinds
-    finally:
-        plt.close("all")
-        plt.switch_backend("agg")  # importing ipympl's canvas made it pyplot's backend
-
-
 @pytest.mark.parametrize("name", [*EXPLORERS_3D, "l4.smoothing_explorer"])
 def test_3d_steps_with_a_fixed_view_are_blitted_and_equal_the_full_draw(name, monkeypatch):
     """Every control to a nearby value, its maximum, its minimum (every option of a menu)
     and back: the picture sent after each step is a fresh static figure's and the live
     figure's own full draw, and every step but the first (which finds the front) and at most
     two more (an artist that comes to touch the front joins it) is a blit."""
-    kinds = _check_live_walk_matches_static(EXPLORERS[name], monkeypatch)
+    kinds = check_live_matches_static(EXPLORERS[name], monkeypatch)
     assert kinds.count("blit") >= len(kinds) - 3, kinds
 
 
