@@ -21,6 +21,7 @@ from _viztools import (
     check_first_slider_redraws,
     check_live_matches_static,
     check_panel,
+    walk_values,
 )
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -362,6 +363,60 @@ def test_live_explorer_updated_in_place_draws_what_a_fresh_static_figure_draws(n
     # a new multiplicity or degree changes the title, the panels' layout and limits: drawn in full
     often = "full" if name == "multiplicity_explorer" else "blit"
     check_live_matches_static(LIVE[name], monkeypatch, often)
+
+
+#: The curve explorers whose legend is pinned where loc="best" first put it.
+PINNED = [n for n in LIVE if n not in ("multiplicity_explorer", "bernstein_explorer")]
+
+
+@pytest.mark.parametrize("name", PINNED)
+def test_a_curve_explorer_legend_starts_where_best_puts_it_and_stays_when_data_covers_it(
+    name, monkeypatch
+):
+    """The first picture is the one loc="best" gives, pixel for pixel; then the legend stays
+    where it is through every control's walk (its corner, when a label's length changes), and
+    even when the curve is laid right across it (at "best" it would jump away)."""
+    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
+    plt.close("all")
+    try:
+        panel = LIVE[name]()
+        fig = panel.figure
+        ax = fig.axes[0]
+        legend = ax.get_legend()
+        first = pixels(fig)
+        pinned = legend.get_window_extent()
+        legend.set_loc("best")
+        assert np.array_equal(pixels(fig), first), name
+        panel = LIVE[name]()
+        fig = panel.figure
+        ax = fig.axes[0]
+        legend = ax.get_legend()
+        for control in panel.kwargs_widgets:
+            for value in walk_values(control):
+                control.value = value
+                fig.canvas.draw()
+                box = legend.get_window_extent()
+                assert (box.y1 == pinned.y1 or box.y0 == pinned.y0) and (
+                    box.x0 == pinned.x0 or box.x1 == pinned.x1
+                ), (control.description, value, box, pinned)
+        # a zigzag of the curve over the legend's box, in data coordinates
+        corners = ax.transData.inverted().transform(
+            [[pinned.x0, pinned.y0], [pinned.x1, pinned.y1]]
+        )
+        x = np.linspace(corners[0, 0], corners[1, 0], 60)
+        y = np.where(np.arange(60) % 2, corners[0, 1], corners[1, 1])
+        before = legend.get_window_extent().bounds
+        ax.lines[0].set_data(x, y)
+        fig.canvas.draw()
+        assert legend.get_window_extent().bounds == before, name
+    finally:
+        plt.close("all")
+        plt.switch_backend("agg")
+
+
+def pixels(fig):
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba()).copy()
 
 
 @pytest.mark.parametrize("name", EXPLORERS)

@@ -132,10 +132,12 @@ def _finish(
     equal: bool = True,
     around: FloatArray | None = None,
     margin: float = 1.5,
+    legend_stays: bool = False,
 ) -> None:
     """Title, legend, labels; equal aspect; fixed limits ``margin`` around points ``around``.
 
-    Fixed limits keep an explorer's axes still while its sliders move things.
+    Fixed limits keep an explorer's axes still while its sliders move things; so does
+    ``legend_stays`` for its legend (:func:`_pin_legend`).
     """
     if around is not None:
         ax.set_xlim(around[:, 0].min() - margin, around[:, 0].max() + margin)
@@ -144,10 +146,37 @@ def _finish(
         ax.set_aspect("equal", adjustable="box" if around is not None else "datalim")
     if title:
         ax.set_title(title)
-    if legend:
-        ax.legend(loc="best", fontsize=8, framealpha=0.8)
     ax.set_xlabel("x")
     ax.set_ylabel("y")
+    if legend:
+        ax.legend(loc="best", fontsize=8, framealpha=0.8)
+        if legend_stays:
+            _pin_legend(ax)
+
+
+def _pin_legend(ax) -> None:
+    """Keep the legend where ``loc="best"`` puts it for what the axes shows now.
+
+    At ``"best"`` a legend moves away from the data at every draw, so an explorer's legend
+    would jump about while a point is dragged, and the live canvas would have to paint it again
+    at every step. Pinned at the fixed location "best" chose (one of nine: a corner, the middle
+    of a side, the centre; the same pixels), it stays still, and is painted again only when
+    something moves under it.
+    """
+    legend = ax.get_legend()
+    ax.figure.draw_without_rendering()  # places it (and applies the axes' aspect first)
+    box, anchor = legend.get_window_extent(), legend.get_bbox_to_anchor()
+    # "best" picks one of the nine places of a fixed location: the side each edge is nearest
+    # to (a label that grows later then grows away from that side, as at that location)
+    across = ("left", "center", "right")[
+        int(np.argmin([box.x0 - anchor.x0, abs(box.x0 + box.x1 - anchor.x0 - anchor.x1) / 2,
+                       anchor.x1 - box.x1]))
+    ]  # fmt: skip
+    up = ("lower", "center", "upper")[
+        int(np.argmin([box.y0 - anchor.y0, abs(box.y0 + box.y1 - anchor.y0 - anchor.y1) / 2,
+                       anchor.y1 - box.y1]))
+    ]  # fmt: skip
+    legend.set_loc("center" if across == up == "center" else f"{up} {across}")
 
 
 # --------------------------------------------------------------------------------------------
@@ -603,7 +632,7 @@ def curve_explorer(
         (mark,) = ax.plot(
             *points[0], "o", color=COLORS["highlight"], ms=11, zorder=5, label="moved"
         )
-        _finish(ax, kind, around=points, margin=2.2)
+        _finish(ax, kind, around=points, margin=2.2, legend_stays=True)
 
         def update(dx: float, dy: float, point: int) -> None:
             moved = base.copy()
@@ -651,7 +680,7 @@ def hermite_explorer(start: ArrayLike = (0.0, 0.0), end: ArrayLike = (4.0, 0.0))
         keys = _keys(ax, p, label="P0, P1")
         ax.plot([], [], color=COLORS["second"], label="P'0 / 3")
         ax.plot([], [], color=COLORS["third"], label="P'1 / 3")
-        _finish(ax, "Hermite segment", around=frame, margin=3.5)
+        _finish(ax, "Hermite segment", around=frame, margin=3.5, legend_stays=True)
 
         def update(angle0: float, length0: float, angle1: float, length1: float) -> None:
             t0, t1 = tangents(angle0, length0, angle1, length1)
@@ -708,7 +737,7 @@ def de_casteljau_explorer(control_points: ArrayLike | None = None) -> interactiv
             for r, level in enumerate(levels[1:-1], start=1)
         ]
         (dot,) = ax.plot(*levels[-1].T, "o", color=COLORS["highlight"], ms=9, zorder=5, label="P")
-        _finish(ax, "de Casteljau", around=points, margin=2.0)
+        _finish(ax, "de Casteljau", around=points, margin=2.0, legend_stays=True)
         label = ax.get_legend().get_texts()[-1]
         (circle,) = ax.plot(*points[:1].T, "o", mfc="none", mec=COLORS["highlight"], ms=13, mew=2)
 
@@ -749,7 +778,9 @@ def catmull_rom_explorer(points: ArrayLike | None = None) -> interactive:
         reference.set_label("uniform, tension 0")
         line = _draw(ax, uniform, label="alpha 0.00, tension 0.00")
         dots = _keys(ax, points)
-        _finish(ax, "Catmull-Rom", around=points)  # fixed limits: a dragged key moves alone
+        _finish(
+            ax, "Catmull-Rom", around=points, legend_stays=True
+        )  # fixed limits: a dragged key moves alone
         label = ax.get_legend().get_texts()[1]
 
         def update(tension: float, alpha: float) -> None:
@@ -809,7 +840,7 @@ def kochanek_bartels_explorer(points: ArrayLike | None = None) -> interactive:
         dots = _keys(ax, points)
         (mark,) = ax.plot(*points[0], "o", color=COLORS["highlight"], ms=11, zorder=5)
         mark.set_label("key")
-        _finish(ax, "Kochanek-Bartels", around=points)
+        _finish(ax, "Kochanek-Bartels", around=points, legend_stays=True)
         label = ax.get_legend().get_texts()[-1]
 
         def update(tension: float, continuity: float, bias: float, key: int) -> None:
@@ -894,7 +925,7 @@ def blended_parabolas_explorer(points: ArrayLike | None = None) -> interactive:
         (q_dot,) = ax.plot([], [], "s", color=COLORS["third"], ms=7)
         (c_dot,) = ax.plot([], [], "o", color=COLORS["highlight"], ms=9, zorder=5, label="C")
         dots = _keys(ax, points)
-        _finish(ax, "blended parabolas", around=frame)
+        _finish(ax, "blended parabolas", around=frame, legend_stays=True)
         texts = ax.get_legend().get_texts()  # blended curve, R, Q, segment, C, keys
 
         def update(s: float, segment: int) -> None:
@@ -969,7 +1000,7 @@ def bspline_explorer(control_points: ArrayLike | None = None) -> interactive:
         (marks,) = top.plot(
             *spline(np.unique(t)).T, "D", color=COLORS["highlight"], ms=5, label="C(knots)"
         )
-        _finish(top, "B-spline", equal=False, around=frame, margin=0.3)
+        _finish(top, "B-spline", equal=False, around=frame, margin=0.3, legend_stays=True)
         degree_label = top.get_legend().get_texts()[1]
         bottom.set_title("knots " + ", ".join(f"{x:.2g}" for x in t), fontsize=8)
         basis_functions_figure(t, 3, ax=bottom)  # lays the figure out once, with the title
@@ -1030,7 +1061,7 @@ def nurbs_explorer(control_points: ArrayLike | None = None, degree: int = 3) -> 
         reference.set_label("all weights 1")
         line = _draw(ax, plain, label="NURBS")
         (mark,) = ax.plot(*points[0], "o", color=COLORS["highlight"], zorder=5, label="w")
-        _finish(ax, "NURBS", around=points)
+        _finish(ax, "NURBS", around=points, legend_stays=True)
         label = ax.get_legend().get_texts()[-1]
 
         def update(weight: float, point: int) -> None:
