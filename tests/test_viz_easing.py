@@ -17,6 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from _livetools import live_session
 from _viztools import (
     check_every_control_changes_the_picture,
     check_first_slider_redraws,
@@ -435,11 +436,7 @@ def test_live_explorer_updated_in_place_draws_what_a_fresh_static_figure_draws(n
 
 @pytest.fixture
 def live(monkeypatch):
-    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
-    plt.close("all")
-    yield
-    plt.close("all")
-    plt.switch_backend("agg")
+    yield from live_session(monkeypatch)
 
 
 TWO_TIMES = (pictures.constant_acceleration_explorer, pictures.sinusoidal_pieces_explorer)

@@ -20,6 +20,7 @@ import ipywidgets as widgets
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from _livetools import live_session
 from _viztools import check_live_matches_static, other_value
 from matplotlib.backend_bases import MouseEvent
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -38,10 +39,7 @@ pytest.importorskip("ipympl")
 
 @pytest.fixture
 def live(monkeypatch):
-    monkeypatch.setenv("MOTIONLIB_VIZ", "live")
-    plt.close("all")
-    yield
-    plt.close("all")
+    yield from live_session(monkeypatch)
 
 
 def pixels(fig):
