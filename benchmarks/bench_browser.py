@@ -79,6 +79,34 @@ def measure(lessons: list[str], mode: str) -> dict[str, list[dict]]:
     return results
 
 
+def reference_picture_ms(repeats: int = 15) -> float:
+    """The median CPU time (ms) of one fixed picture: a 2-D figure with a curve, ticks and a
+    legend, drawn by Agg and encoded as PNG, the kind of work a slider step does.
+
+    It gauges the machine itself at the time of the run: on this shared virtual machine the
+    same work takes up to a third longer in one run than in another ten minutes later, with
+    nothing else running, and every latency here moves with it.
+    """
+    import io
+
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    t = np.linspace(0.0, 1.0, 400)
+    times = []
+    for _ in range(repeats + 1):
+        started = time.process_time()
+        fig = Figure(figsize=(6.0, 4.0), dpi=72)
+        ax = fig.add_subplot()
+        ax.plot(t, np.sin(7 * t), label="curve")
+        ax.plot(t, t * t, "--", label="control")
+        ax.legend(loc="upper right")
+        ax.set_title("reference picture")
+        fig.savefig(io.BytesIO(), format="png")
+        times.append(time.process_time() - started)
+    return statistics.median(times[1:]) * 1e3  # the first one also loads fonts
+
+
 def run(quick: bool = False) -> list[Result]:
     chromium = Path(os.environ.get("MOTIONLIB_CHROMIUM", "/usr/bin/chromium"))
     if not chromium.exists():
@@ -88,7 +116,9 @@ def run(quick: bool = False) -> list[Result]:
     lessons = sorted(p.name for p in (ROOT / "lessons").glob("*.ipynb"))
     if quick:
         lessons = lessons[:1]
+    gauge_before = reference_picture_ms()
     records = measure(lessons, mode)
+    gauge_after = reference_picture_ms()
     label = "inline PNG (MOTIONLIB_VIZ=static)" if mode == "static" else "live canvas"
     every = [r["ms"] / 1e3 for rs in records.values() for r in rs]
     unchanged = sum(not r["changed"] for rs in records.values() for r in rs)
@@ -98,6 +128,10 @@ def run(quick: bool = False) -> list[Result]:
     if OTHERS_LOAD:
         load = statistics.mean(OTHERS_LOAD.values())
         detail += f"; other processes used {load:.0%} of the {os.cpu_count()} cores meanwhile"
+    detail += (
+        f"; machine gauge: a reference picture took {gauge_before:.0f} ms of CPU before, "
+        f"{gauge_after:.0f} ms after"
+    )
     results = [
         Result("key press to picture, every slider: median", statistics.median(every),
                MEDIAN_TARGET, "seconds", detail),
