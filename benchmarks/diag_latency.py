@@ -34,6 +34,21 @@ for 49 ms of its CPU: the rest of the step it waits for a core. ipywidgets sends
 key (no 'slide' + 'change' pair, nothing held back), the page asks for no second picture, and
 headless Chromium's timers are not on the path (the picture is painted from the image's load
 event).
+
+Where the rest of a Lesson 5 step goes (2026-12-17, idle machine, ``--windowing`` as named):
+the kernel's update + draw + PNG take about 45 ms of CPU, and Chromium's renderer about 90 ms
+of its own (``contentVisibility``, JupyterLab's default; 115 ms with ``none``, the tests'
+setting) between the key press and the picture, with the browser, GPU and Playwright
+processes another 45 ms: about 180 ms of CPU for a 100 ms step on two cores, so each waits for
+the others. The lesson's first explorer alone in a notebook of three cells cost the renderer 40 ms
+a step against 90 in the lesson (``none`` both times; key to picture 62 ms against 89 ms).
+In a Chromium trace of 24 steps the renderer's
+compositing update (``PaintArtifactCompositor::Update``) ran 329 times at 4.1 ms median in
+the lesson, against 92 times at 1.2 ms beside the explorer alone, and JupyterLab's scroll and
+layout handlers forced 32,506 style and layout updates against 765. Hiding the lesson's other
+cells (``display: none``) did not bring the renderer's share down, so the cost follows the
+document JupyterLab holds rather than what is painted. ``full`` windowing (cells outside the
+view detached from the page) makes the explorers' handles unreachable for the driver.
 """
 
 from __future__ import annotations
@@ -653,6 +668,7 @@ def run(
     out: Path | None,
     synthetic: bool = False,
     trace: Path | None = None,
+    windowing: str | None = None,
 ) -> None:
     if str(BROWSER_TESTS) not in sys.path:
         sys.path.insert(0, str(BROWSER_TESTS))
@@ -670,7 +686,7 @@ def run(
         extra.mkdir()
         (extra / "jupyter_server_config.py").write_text(SERVER_CONFIG)
         env = {"MOTIONLIB_DIAG_LOG": str(log), "JUPYTER_CONFIG_PATH": str(extra)}
-        with labserver.lab_and_browser(base_path, env) as (server, browser):
+        with labserver.lab_and_browser(base_path, env, windowing) as (server, browser):
             for name in lessons:
                 context, page = labdriver.new_page(browser, PAGE_SCRIPT)
                 cdp = context.new_cdp_session(page)
@@ -780,8 +796,17 @@ def main(argv: list[str] | None = None) -> int:
         "--trace", type=Path, default=None, help="write a Chromium trace of the steps (JSON)"
     )
     parser.add_argument("--out", type=Path, default=None, help="write per-step records (JSON)")
+    parser.add_argument(
+        "--windowing",
+        default=None,
+        choices=["none", "defer", "full", "contentVisibility"],
+        help="the notebook's windowing mode (default: JupyterLab's own, as the benchmark)",
+    )
     args = parser.parse_args(argv)
-    run(args.lessons, args.explorers, args.steps, args.out, args.synthetic, args.trace)
+    run(
+        args.lessons, args.explorers, args.steps, args.out, args.synthetic, args.trace,
+        args.windowing,
+    )  # fmt: skip
     return 0
 
 
