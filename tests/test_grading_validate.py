@@ -250,8 +250,12 @@ def test_a_noisy_reference_and_a_leaky_stub_are_reported(broken):
 def test_validate_command_exit_status(broken):
     folder, _ = broken
     command = [sys.executable, "-m", "motionlib.cli", "validate", "--solutions"]
-    bad = subprocess.run([*command, str(folder)], capture_output=True, text=True, timeout=300)
-    assert bad.returncode == 1 and "02_useless: NOT SOUND" in bad.stdout
+    # one unsound set is enough for the exit status (the fixture's report covers all six):
+    # --set validates it alone
+    chosen = [*command, str(folder), "--set", "02_useless"]
+    bad = subprocess.run(chosen, capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 1 and "02_useless: NOT SOUND" in bad.stdout, bad.stdout + bad.stderr
+    assert "03_unproved" not in bad.stdout, "--set validated the other sets too"
     good = subprocess.run([*command, str(DEMO)], capture_output=True, text=True, timeout=300)
     assert good.returncode == 0 and "00_demo: sound" in good.stdout, good.stdout + good.stderr
 
