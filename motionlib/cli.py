@@ -33,12 +33,12 @@ def _positive(kind: type) -> object:
     return parse
 
 
-def _add_limits(parser: argparse.ArgumentParser) -> None:
+def _add_limits(parser: argparse.ArgumentParser, jobs: str = "kernels at a time (2)") -> None:
     from .grading.kernel import Limits
 
     d = Limits()
     group = parser.add_argument_group("limits of each student's kernel")
-    group.add_argument("--jobs", type=_positive(int), default=2, help="kernels at a time (2)")
+    group.add_argument("--jobs", type=_positive(int), default=2, help=jobs)
     group.add_argument(
         "--timeout", type=_positive(float), default=d.call_timeout,
         help=f"seconds per cell and per function call ({d.call_timeout:g})",
@@ -96,7 +96,7 @@ def _parser() -> argparse.ArgumentParser:
         "--set", dest="sets", action="append", metavar="NN_topic",
         help="validate only this set (repeat for more); default every set",
     )  # fmt: skip
-    _add_limits(validate)
+    _add_limits(validate, "kernels at a time, and processes for the student seeds (2)")
 
     grade = commands.add_parser("grade", help="grade notebooks, folders or zip files")
     grade.add_argument("submissions", nargs="+", type=Path)

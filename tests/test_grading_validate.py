@@ -10,7 +10,8 @@ import nbformat
 import numpy as np
 import pytest
 
-from motionlib.grading import values
+from motionlib.grading import seedworker, values
+from motionlib.grading import validate as validate_module
 from motionlib.grading.grader import judge, plan, student_seed
 from motionlib.grading.kernel import Limits
 from motionlib.grading.notebook import load_sets
@@ -103,8 +104,14 @@ LOOSE = CHECKS.format(
 )
 
 
-def test_the_demo_sets_are_sound():
-    report = validate(DEMO, FAST)
+@pytest.fixture
+def workers_always(monkeypatch):
+    """The seed check shares its ids out among workers however quick one process would be."""
+    monkeypatch.setattr(validate_module, "WORKERS_AFTER", 0.0)
+
+
+def test_the_demo_sets_are_sound(workers_always):
+    report = validate(DEMO, FAST)  # the seed check in two worker processes (jobs=2)
     assert report.ok, report.text()
     text = report.text()
     assert "00_demo: sound" in text and "01_more: sound" in text
@@ -134,6 +141,71 @@ def test_a_property_that_fails_the_reference_for_a_few_students_is_caught(tmp_pa
     failing = int(problem.split(" for ")[1].split(" of ")[0])
     assert 1 <= failing <= 25  # about 1 in 100 (0.5 %..5 %), not every id
     assert seed_ids()[0] == "Jane Doe" and len(set(seed_ids())) == 500
+
+
+def test_the_seed_check_in_workers_reports_what_one_process_reports(tmp_path, workers_always):
+    jobs = 3  # three runs of the ids to put back in order (490 ids: 164, 163 and 163)
+    with_checks(tmp_path, "06_flaky", FLAKY)
+    variant(tmp_path, "02_sound")
+    for exercise_set in load_sets(tmp_path).values():
+        alone, shared = SetReport(exercise_set.name), SetReport(exercise_set.name)
+        check_seeds(exercise_set, alone)
+        check_seeds(exercise_set, shared, jobs=jobs)
+        # the same sentences: how many ids of 500 lose points, the first three, the reason
+        assert (shared.problems, shared.notes) == (alone.problems, alone.notes)
+        if exercise_set.name == "06_flaky":
+            assert len(alone.problems) == 1 and "of 500 student ids (e.g. " in alone.problems[0]
+        else:
+            assert alone.notes and not alone.problems
+
+
+def test_the_ids_are_cut_into_contiguous_runs_of_nearly_equal_length():
+    ids = seed_ids(11)
+    parts = seedworker.runs(ids, 3)
+    assert [len(p) for p in parts] == [4, 4, 3] and [i for p in parts for i in p] == ids
+    assert seedworker.runs(ids[:2], 5) == [[ids[0]], [ids[1]]]
+    for bad in (0, -1, 1.5, True):
+        with pytest.raises(ValueError, match="jobs must be a positive integer"):
+            seedworker.runs(ids, bad)
+
+
+def test_a_quick_seed_check_stays_in_one_process(tmp_path, monkeypatch):
+    variant(tmp_path, "02_sound")
+    (exercise_set,) = load_sets(tmp_path).values()
+
+    def no_workers(*args, **kwargs):
+        raise AssertionError("a seed check of well under a second started workers")
+
+    monkeypatch.setattr(seedworker, "losses_in_workers", no_workers)
+    report = SetReport("02_sound")
+    check_seeds(exercise_set, report, jobs=2)
+    assert report.notes and not report.problems
+
+
+def test_a_worker_that_fails_is_a_problem_of_the_report_with_its_reason(
+    tmp_path, monkeypatch, workers_always
+):
+    variant(tmp_path, "02_sound")
+    (exercise_set,) = load_sets(tmp_path).values()
+    # the notebook changed after it was loaded: the workers refuse, and say so
+    path = tmp_path / "02_sound.ipynb"
+    path.write_text(path.read_text().replace("ease-in/ease-out", "ease in, ease out"))
+    report = SetReport("02_sound")
+    check_seeds(exercise_set, report, count=20, jobs=2)
+    (problem,) = report.problems
+    # (the first ten ids run in process, the other ten in two workers)
+    assert "the seed check of 5 student ids ('student-0009' to 'student-0013')" in problem
+    assert "failed in a worker process (exit status 2)" in problem
+    assert "is not the set being validated: it changed after validate loaded it" in problem
+    assert not report.notes
+    # a worker that ends well but writes no result
+    monkeypatch.setattr(seedworker, "_run", lambda job, env: (0, "not json", ""))
+    report = SetReport("02_sound")
+    check_seeds(exercise_set, report, count=14, jobs=2)
+    assert report.problems == [
+        "the seed check of 2 student ids ('student-0009' to 'student-0010'): its worker process "
+        "wrote no result ('not json')"
+    ]
 
 
 def test_constants_and_echoes_earning_a_hidden_point_are_reported(tmp_path):
@@ -268,8 +340,10 @@ COURSE_SETS = sorted(p.stem for p in COURSE_SOLUTIONS.glob("[0-9][0-9]_*.ipynb")
 @pytest.mark.spread
 @pytest.mark.parametrize("name", COURSE_SETS)
 def test_the_course_exercise_sets_are_sound(name):
-    """One set per test, so that a parallel run spreads the five over its workers."""
-    report = validate(COURSE_SOLUTIONS, only=[name])
+    """One set per test, so that a parallel run spreads the five over its workers (whose
+    cores are busy: the seed check stays in the test's process; the workers' reports are
+    tested above)."""
+    report = validate(COURSE_SOLUTIONS, only=[name], seed_jobs=1)
     assert [s.name for s in report.sets] == [name]
     assert report.ok, report.text()
 

@@ -31,6 +31,7 @@ from __future__ import annotations
 import inspect
 import json
 import textwrap
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -38,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from . import values
+from . import seedworker, values
 from .calling import call, encoded_answers
 from .grader import (
     GraderError,
@@ -64,6 +65,11 @@ STUDENTS = ("validate-1", "validate-2", "validate-3")
 SEEDS = 500
 #: Ids that once found a flaky check, always among those tried.
 KNOWN_IDS = ("Jane Doe",)
+#: The seed check runs this many ids in process first, to time them ...
+LEAD = 10
+#: ... and shares the rest out among worker processes only when one process would need more
+#: seconds than this for them: a worker takes about a second to start and load its set.
+WORKERS_AFTER = 5.0
 
 
 @dataclass
@@ -195,15 +201,18 @@ def seed_ids(count: int = SEEDS) -> list[str]:
     return [*KNOWN_IDS, *(f"student-{i:04d}" for i in range(max(count - len(KNOWN_IDS), 0)))]
 
 
-def check_seeds(exercise_set: ExerciseSet, report: SetReport, count: int = SEEDS) -> None:
-    """The reference earns every hidden point under ``count`` student ids (batch seed 0).
+#: Lost points of the seed check: {(exercise, check): [(student id, why), ...]}, in id order;
+#: exercise "" is a failure to plan one id's checks, its message in place of the check.
+Lost = dict[tuple[str, str], list[tuple[str, str]]]
 
-    Each id's hidden inputs are drawn as the grader draws them, the reference's own results are
-    the answers, and :func:`~motionlib.grading.grader.judge` compares them with themselves or
-    runs the property: a case the reference fails, or raises on, is a defect of the check.
+
+def seed_losses(exercise_set: ExerciseSet, ids: Sequence[str], first: bool = True) -> Lost:
+    """Where the reference loses hidden points under each of ``ids`` (see :func:`check_seeds`).
+
+    ``first``: ``ids`` starts with the first id of the check, whose property checks on fixed
+    inputs (the same for every student) are tried too.
     """
-    ids = seed_ids(count)
-    lost: dict[tuple[str, str], list[tuple[str, str]]] = {}
+    lost: Lost = {}
     compared = [
         (exercise, check)
         for exercise in exercise_set.exercises.values()
@@ -218,7 +227,7 @@ def check_seeds(exercise_set: ExerciseSet, report: SetReport, count: int = SEEDS
             if error is not None:
                 lost.setdefault((exercise.name, check.name), []).append((ident, error))
         try:
-            planned_all = _hidden_property_plan(exercise_set, seed, fixed=number == 0)
+            planned_all = _hidden_property_plan(exercise_set, seed, fixed=first and number == 0)
         except GraderError as exc:
             lost.setdefault(("", str(exc)), []).append((ident, str(exc)))
             continue
@@ -229,6 +238,39 @@ def check_seeds(exercise_set: ExerciseSet, report: SetReport, count: int = SEEDS
             if outcome.score < outcome.points:
                 key = (planned.exercise.name, planned.check.name)
                 lost.setdefault(key, []).append((ident, outcome.summary))
+    return lost
+
+
+def check_seeds(
+    exercise_set: ExerciseSet, report: SetReport, count: int = SEEDS, jobs: int = 1
+) -> None:
+    """The reference earns every hidden point under ``count`` student ids (batch seed 0).
+
+    Each id's hidden inputs are drawn as the grader draws them, the reference's own results are
+    the answers, and :func:`~motionlib.grading.grader.judge` compares them with themselves or
+    runs the property: a case the reference fails, or raises on, is a defect of the check.
+
+    ``jobs`` > 1 shares the ids after the first :data:`LEAD` out among that many worker
+    processes (:mod:`motionlib.grading.seedworker`) when the first ones say that one process
+    would take more than :data:`WORKERS_AFTER` seconds for the rest; each worker loads the set
+    again from its notebook, ``exercise_set.path``, which must still hold the same set (else
+    the report says so). The report is the same however the ids were shared out.
+    """
+    ids = seed_ids(count)
+    started = time.perf_counter()
+    lost = seed_losses(exercise_set, ids[:LEAD])
+    rest = ids[LEAD:]
+    per_id = (time.perf_counter() - started) / max(len(ids[:LEAD]), 1)
+    if jobs > 1 and len(rest) > 1 and per_id * len(rest) > WORKERS_AFTER:
+        try:
+            more = seedworker.losses_in_workers(exercise_set, rest, jobs, first=False)
+        except seedworker.WorkerError as exc:
+            report.problems.append(str(exc))
+            return
+    else:
+        more = seed_losses(exercise_set, rest, first=False)
+    for key, where in more.items():
+        lost.setdefault(key, []).extend(where)
     for (exercise, check), where in lost.items():
         examples = ", ".join(repr(ident) for ident, _ in where[:3])
         if not exercise:
@@ -410,11 +452,15 @@ def validate(
     sandbox_mode: str = "auto",
     seeds: int = SEEDS,
     only: Sequence[str] | None = None,
+    seed_jobs: int | None = None,
 ) -> Report:
     """Validate every exercise set in ``solutions`` (see the module docstring).
 
-    ``only``: the names of the sets to validate (e.g. ``["04_path_following"]``); a name that
-    is not a set of ``solutions`` is a problem of the report, not a silent skip.
+    ``jobs``: kernels at a time for the grading, and processes for the seed check
+    (:func:`check_seeds`) unless ``seed_jobs`` says otherwise (1: in this process alone, for a
+    caller whose cores are busy already). ``only``: the names of the sets to validate (e.g.
+    ``["04_path_following"]``); a name that is not a set of ``solutions`` is a problem of the
+    report, not a silent skip.
     """
     try:
         sets = load_sets(solutions)
@@ -481,7 +527,7 @@ def validate(
                 )
         check_determinism(exercise_set, report)
         check_mutants(exercise_set, report)
-        check_seeds(exercise_set, report, seeds)
+        check_seeds(exercise_set, report, seeds, jobs if seed_jobs is None else seed_jobs)
         check_automatic_mutants(exercise_set, report)
         check_library(exercise_set, batch.results, report)
         check_teaching(exercise_set, report)
