@@ -33,9 +33,6 @@ if TYPE_CHECKING:
 #: Lost points: {(exercise, check): [(student id, why), ...]} (see validate.seed_losses).
 Lost = dict[tuple[str, str], list[tuple[str, str]]]
 
-#: The folder that holds the ``motionlib`` package the caller runs, first on the workers' path.
-PACKAGE_ROOT = Path(__file__).resolve().parents[2]
-
 
 class WorkerError(RuntimeError):
     """A worker of the seed check failed: the sentence says which ids and why."""
@@ -90,8 +87,9 @@ def losses_in_workers(
     starts with the check's first id (see :func:`~motionlib.grading.validate.seed_losses`)."""
     path = Path(exercise_set.path).resolve()
     digest = fingerprint(exercise_set)
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(PACKAGE_ROOT), *filter(None, [env.get("PYTHONPATH")])])
+    # the caller's import path, in its order: the workers import the same motionlib and the
+    # same libraries as the process that loaded the set
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
     parts = runs(ids, jobs)
     jobs_ = [
         {"path": str(path), "digest": digest, "ids": part, "first": first and k == 0}
