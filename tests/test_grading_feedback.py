@@ -11,7 +11,7 @@ from pathlib import Path
 import nbformat
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from motionlib.grading import compare, values
@@ -145,6 +145,9 @@ def test_a_failed_public_check_shows_its_inputs_abbreviated(demo):
     st.floats(1e-15, 1e-8),
     st.sampled_from([1e-13, 1e-12, 1e-9]),
 )
+# 1.625 and 1.625 (1 + 1e-12) print differently with 3 digits (1.62 and 1.63: a rounding tie)
+# but alike with 4 to 12: both once printed as 1.625
+@example(expected=1.625, relative=1e-12, rtol=1e-13)
 def test_expected_and_got_print_with_enough_digits_to_differ(expected, relative, rtol):
     got = expected * (1 + relative)
     message = compare.allclose(np.array([1.0, expected]), np.array([1.0, got]), rtol, 0.0)

@@ -94,11 +94,21 @@ def format_array(array: Any, digits: int = 10, items: int = 6) -> str:
 
 def _digits(a: Any, b: Any, least: int = 10) -> int:
     """Significant digits that show where ``a`` and ``b`` differ: one more than the fewest that
-    print them differently, and at least ``least`` (at most 17, all a float has)."""
-    for digits in range(1, 18):
-        if f"{float(a):.{digits}g}" != f"{float(b):.{digits}g}":
-            return min(max(least, digits + 1), 17)
-    return 17
+    print them differently, at least ``least``, and a count that prints them differently (at
+    most 17, all a float has).
+
+    The last condition is not implied: numbers on either side of a rounding tie differ at few
+    digits and agree at more (1.625 and 1.625000000002 are 1.62 and 1.63, then both 1.625).
+    """
+
+    def differ(digits: int) -> bool:
+        return f"{float(a):.{digits}g}" != f"{float(b):.{digits}g}"
+
+    fewest = next((d for d in range(1, 18) if differ(d)), 17)
+    digits = min(max(least, fewest + 1), 17)
+    while digits < 17 and not differ(digits):
+        digits += 1
+    return digits
 
 
 def _is_numeric(value: Any) -> bool:
