@@ -119,50 +119,49 @@ MAX_SENTENCE = 400
 
 
 @dataclass(frozen=True)
-class Mistake:
+class _Answer:
+    """A function with the reference's signature, called as the function itself: usable
+    wherever a mutant or variant function is."""
+
+    function: Callable[..., Any] = field(compare=False)
+
+    #: What an unnamed function is called.
+    _unnamed = "an answer"
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        return self.function(*args, **kwargs)
+
+    @builtins.property
+    def __name__(self) -> str:  # type: ignore[override]
+        return getattr(self.function, "__name__", self._unnamed)
+
+    @builtins.property
+    def name(self) -> str:
+        """The function's name (what ``validate`` reports)."""
+        return self.__name__
+
+
+@dataclass(frozen=True)
+class Mistake(_Answer):
     """A usual wrong answer (same signature as the reference) and the sentence that names it.
 
     Calling a ``Mistake`` calls its function, so it can be used wherever a mutant function is.
     ``diagnosis`` is ``""`` for a plain function given in ``mutants=`` (no diagnosis).
     """
 
-    function: Callable[..., Any] = field(compare=False)
     diagnosis: str = ""
-
-    def __call__(self, *args: Any, **kwargs: Any) -> Any:
-        return self.function(*args, **kwargs)
-
-    @builtins.property
-    def __name__(self) -> str:  # type: ignore[override]
-        return getattr(self.function, "__name__", "a mutant")
-
-    @builtins.property
-    def name(self) -> str:
-        """The function's name (what ``validate`` reports)."""
-        return self.__name__
+    _unnamed = "a mutant"
 
     def __repr__(self) -> str:
         return f"<mistake {self.name}: {self.diagnosis!r}>"
 
 
 @dataclass(frozen=True)
-class Variant:
+class Variant(_Answer):
     """Another correct answer (same signature as the reference) and why it is correct."""
 
-    function: Callable[..., Any] = field(compare=False)
     reason: str = ""
-
-    def __call__(self, *args: Any, **kwargs: Any) -> Any:
-        return self.function(*args, **kwargs)
-
-    @builtins.property
-    def __name__(self) -> str:  # type: ignore[override]
-        return getattr(self.function, "__name__", "a variant")
-
-    @builtins.property
-    def name(self) -> str:
-        """The function's name (what ``validate`` reports)."""
-        return self.__name__
+    _unnamed = "a variant"
 
     def __repr__(self) -> str:
         return f"<variant {self.name}: {self.reason!r}>"
