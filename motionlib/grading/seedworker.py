@@ -30,7 +30,8 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from .notebook import ExerciseSet
 
-#: Lost points: {(exercise, check): [(student id, why), ...]} (see validate.seed_losses).
+#: Lost points of the seed check: {(exercise, check): [(student id, why), ...]}, in id order;
+#: exercise "" is a failure to plan one id's checks, its message in place of the check.
 Lost = dict[tuple[str, str], list[tuple[str, str]]]
 
 

@@ -54,6 +54,7 @@ from .grader import (
 from .kernel import Limits
 from .notebook import ExerciseSet, NotebookError, load_sets
 from .release import exercise_notebook
+from .seedworker import Lost
 from .spec import Check, Exercise, case_seed
 from .student import points_text
 from .submissions import Submission
@@ -199,11 +200,6 @@ def _hidden_property_plan(exercise_set: ExerciseSet, seed: int, fixed: bool) -> 
 def seed_ids(count: int = SEEDS) -> list[str]:
     """The ``count`` student ids the reference is graded under: the known ones, then more."""
     return [*KNOWN_IDS, *(f"student-{i:04d}" for i in range(max(count - len(KNOWN_IDS), 0)))]
-
-
-#: Lost points of the seed check: {(exercise, check): [(student id, why), ...]}, in id order;
-#: exercise "" is a failure to plan one id's checks, its message in place of the check.
-Lost = dict[tuple[str, str], list[tuple[str, str]]]
 
 
 def seed_losses(exercise_set: ExerciseSet, ids: Sequence[str], first: bool = True) -> Lost:
