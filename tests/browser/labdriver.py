@@ -32,8 +32,7 @@ def wait_idle(page: Page, timeout: float = 60, settle: float = 0.5) -> None:
     deadline = time.monotonic() + timeout
     idle_since = None
     while time.monotonic() < deadline:
-        busy = any("*" in p for p in prompts(page))
-        if kernel_idle(page) and not busy:
+        if kernel_idle(page) and not busy_prompts(page):
             idle_since = idle_since or time.monotonic()
             if time.monotonic() - idle_since >= settle:
                 return
@@ -315,10 +314,20 @@ def settle(page: Page, panel, quiet: float = 0.4, timeout: float = 20) -> None:
     while time.monotonic() < deadline:
         wait_idle(page, timeout=timeout, settle=0.1)
         last = picture_time(panel)
-        now = page.evaluate("performance.now()")
-        if now - last >= quiet * 1000:
+        gap = page.evaluate("performance.now()") - last
+        if gap >= quiet * 1000:
             return
-        page.wait_for_timeout(100)
+        # Wait out the rest of the quiet time at once (not in polls, each of which would add
+        # a kernel-idle check of 0.1 s or more); quiet when nothing painted meanwhile and the
+        # kernel is still idle.
+        page.wait_for_timeout(quiet * 1000 - gap + 10)
+        if picture_time(panel) == last and kernel_idle(page) and not busy_prompts(page):
+            return
+
+
+def busy_prompts(page: Page) -> bool:
+    """Whether a cell is queued or running (its prompt reads ``[*]``)."""
+    return any("*" in p for p in prompts(page))
 
 
 def handles(panel) -> list[list[float]]:

@@ -18,6 +18,10 @@ LESSONS = sorted(p.name for p in (ROOT / "lessons").glob("*.ipynb"))
 #: The lessons whose first explorer shows a 3-D view.
 TURNING = ("03_quaternions.ipynb", "04_path_following.ipynb")
 
+#: Seconds without a new picture (the kernel idle) after which a panel counts as settled: the
+#: picture of a step comes within a few ms of the kernel's idle status.
+QUIET = 0.2
+
 
 @pytest.fixture
 def live_page(page):
@@ -32,12 +36,12 @@ def check_drag_moves_points(page, name):
         points = lab_ui.handles(panel)
         if not points:
             continue
-        lab_ui.settle(page, panel)
+        lab_ui.settle(page, panel, QUIET)
         before = lab_ui.picture(panel)
         box = lab_ui.main_canvas(panel).bounding_box()
         by = (24.0, -18.0)
         lab_ui.drag_on_canvas(page, panel, tuple(points[1]), by)
-        lab_ui.settle(page, panel)
+        lab_ui.settle(page, panel, QUIET)
         moved = lab_ui.handles(panel)[1]
         expected = (points[1][0] + by[0] / box["width"], points[1][1] + by[1] / box["height"])
         assert abs(moved[0] - expected[0]) < 0.02 and abs(moved[1] - expected[1]) < 0.02, (
@@ -50,11 +54,11 @@ def check_drag_moves_points(page, name):
 
 def check_3d_view_turns(page, name):
     panel = lab_ui.explorers(page)[0]
-    lab_ui.settle(page, panel)
+    lab_ui.settle(page, panel, QUIET)
     readouts = panel.locator(".widget-readout").all_inner_texts()
     before = lab_ui.picture(panel)
     lab_ui.drag_on_canvas(page, panel, (0.5, 0.55), (80.0, 10.0))
-    lab_ui.settle(page, panel)
+    lab_ui.settle(page, panel, QUIET)
     assert lab_ui.picture(panel) != before, f"{name}: the 3-D view did not turn"
     assert panel.locator(".widget-readout").all_inner_texts() == readouts, "no slider moved"
 
@@ -71,7 +75,7 @@ def test_lesson_runs_and_every_explorer_responds(live_page, lab, name):
         assert not errors, f"{name}: error output after Run All:\n" + "\n---\n".join(errors)
         assert page.locator(".motionlib-explorer canvas").count() > 0, f"{name}: no live canvas"
 
-        records = lab_ui.sweep_sliders(page)
+        records = lab_ui.sweep_sliders(page, QUIET)
         assert records, f"{name}: no slider"
         for r in records:
             where = f"{name} explorer {r['explorer']} slider {r['label']!r}"
