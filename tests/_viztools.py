@@ -126,6 +126,11 @@ def _compare_live_with_static(make, monkeypatch, often):
     fig.canvas.handle_draw({"type": "draw"})  # the browser asks for the first picture
     steps = [(c, v) for c in panel.kwargs_widgets for v in walk_values(c)]
     steps += [(c, c.value) for c in panel.kwargs_widgets]
+    # The static panel's function builds a new figure, sets it up and updates it at each
+    # call: one panel serves every step (building it draws once more, for its start values).
+    monkeypatch.setenv("MOTIONLIB_VIZ", "static")
+    static = make()
+    plt.close("all")
     kinds = []
     for control, value in steps:
         monkeypatch.setenv("MOTIONLIB_VIZ", "live")
@@ -135,8 +140,6 @@ def _compare_live_with_static(make, monkeypatch, often):
         kinds.append(how)
         live = pixels(fig)
         monkeypatch.setenv("MOTIONLIB_VIZ", "static")
-        static = make()
-        plt.close("all")
         static.f(**panel.kwargs)
         fresh = plt.gcf()
         fresh.set_dpi(fig.dpi)
