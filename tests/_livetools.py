@@ -4,6 +4,7 @@
 """
 
 import os
+from contextlib import contextmanager
 
 import matplotlib
 import matplotlib.pyplot as plt
@@ -27,29 +28,42 @@ def turn_view(fig, ax, by=(60.0, 25.0), steps: int = 4):
     return ax.elev, ax.azim
 
 
-def fresh_picture(make, values):
-    """The picture an explorer draws for ``values`` when its figure is built anew for them
-    (its static panel: a new figure, set up, then updated once).
-
-    Importing ipympl (which a live explorer does) makes it pyplot's backend, whose ``show``
-    closes the figure: the static panel draws with Agg here, as in a headless run."""
+@contextmanager
+def _static():
+    """``MOTIONLIB_VIZ=static`` and pyplot on Agg for a while, then both as they were."""
     previous = os.environ.get("MOTIONLIB_VIZ")
     backend = matplotlib.get_backend()
     os.environ["MOTIONLIB_VIZ"] = "static"
     plt.switch_backend("Agg")
     try:
-        panel = make()
-        plt.close("all")
-        panel.f(**values)
-        picture = pixels(plt.gcf())
-        plt.close("all")
-        return picture
+        yield
     finally:
         plt.switch_backend(backend)
         if previous is None:
             del os.environ["MOTIONLIB_VIZ"]
         else:
             os.environ["MOTIONLIB_VIZ"] = previous
+
+
+def fresh_pictures(make):
+    """A function ``values -> picture``: what an explorer draws for ``values`` when its figure
+    is built anew for them (its static panel, built once here, whose function makes a new
+    figure, sets it up and updates it once at each call).
+
+    Importing ipympl (which a live explorer does) makes it pyplot's backend, whose ``show``
+    closes the figure: the static panel draws with Agg here, as in a headless run."""
+    with _static():
+        panel = make()
+        plt.close("all")
+
+    def picture(values):
+        with _static():
+            panel.f(**values)
+            drawn = pixels(plt.gcf())
+            plt.close("all")
+        return drawn
+
+    return picture
 
 
 def live_session(monkeypatch):
@@ -85,6 +99,7 @@ def check_live_is_the_fresh_picture(make, render=pixels):
     """After each control moves, the live figure (``render``-ed) is the picture built afresh
     for the same values: nothing of an earlier value lingers."""
     panel = make()
+    fresh = fresh_pictures(make)
     for control in panel.kwargs_widgets:
         control.value = other_value(control)
-        np.testing.assert_array_equal(render(panel.figure), fresh_picture(make, panel.kwargs))
+        np.testing.assert_array_equal(render(panel.figure), fresh(panel.kwargs))
