@@ -8,6 +8,7 @@ changes the picture and no callback raises.
 """
 
 import io
+import json
 import subprocess
 import sys
 import warnings
@@ -415,6 +416,26 @@ EXPLORERS_3D = [
     "l4.path_editor",
     "l4.ride_explorer",
 ]
+
+
+@pytest.mark.parametrize("name", [*EXPLORERS_3D, "l1.catmull_rom_explorer", "l5.ease_explorer"])
+def test_view_centres_are_the_middle_of_each_3d_axes_and_nothing_else(live, name):
+    """What a browser test drags from to turn a view: one centre per 3-D axes, inside that
+    axes' box (after a draw placed it) and in no 2-D axes; none in an explorer without one."""
+    panel = EXPLORERS[name]()
+    fig = panel.figure
+    pixels(fig)
+    width, height = fig.canvas.get_width_height()
+    turning = [ax for ax in fig.axes if ax.name == "3d"]
+    centres = panel.view_centres()
+    assert len(centres) == len(turning), (name, centres)
+    for (fx, fy), ax in zip(centres, turning, strict=True):
+        x, y = fx * width, (1 - fy) * height
+        assert ax.bbox.contains(x, y), (name, (x, y), ax.bbox)
+        flat = [other for other in fig.axes if other.name != "3d"]
+        assert not any(other.bbox.contains(x, y) for other in flat), name
+    if turning:
+        assert json.loads(panel._views.value) == centres
 
 
 @pytest.mark.parametrize("name", [*EXPLORERS_3D, "l4.smoothing_explorer"])

@@ -158,7 +158,11 @@ class LivePanel:
         # (hidden; a browser test reads it to know where to press).
         self._handles = widgets.HTML(layout=widgets.Layout(display="none"))
         self._handles.add_class("motionlib-handles")
-        children = [*self.kwargs_widgets, fig.canvas, self._message, self._handles]
+        # The centres of its 3-D axes, in the same fractions (hidden; where a test drags to
+        # turn each view).
+        self._views = widgets.HTML(layout=widgets.Layout(display="none"))
+        self._views.add_class("motionlib-views")
+        children = [*self.kwargs_widgets, fig.canvas, self._message, self._handles, self._views]
         self.widget = widgets.VBox(children)
         self._message.add_class("motionlib-error")
         self.widget.add_class("motionlib-explorer")
@@ -197,6 +201,20 @@ class LivePanel:
             canvas.draw_idle()
         if self.draggables:
             self._handles.value = json.dumps(self.handle_positions())
+        views = json.dumps(self.view_centres())
+        if views != self._views.value:  # the axes are placed once: sent once
+            self._views.value = views
+
+    def view_centres(self) -> list[list[float]]:
+        """The centre of each 3-D axes as fractions of the figure, from its top left corner."""
+        centres = []
+        for ax in self.figure.axes:
+            if ax.name == "3d":
+                box = ax.get_position()
+                centres.append(
+                    [round(0.5 * (box.x0 + box.x1), 5), round(1.0 - 0.5 * (box.y0 + box.y1), 5)]
+                )
+        return centres
 
     def handle_positions(self) -> list[list[float]]:
         """The first draggable's points as fractions of the figure, from its top left corner."""

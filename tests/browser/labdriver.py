@@ -341,6 +341,16 @@ def handles(panel) -> list[list[float]]:
     return json.loads(text)
 
 
+def views(panel) -> list[list[float]]:
+    """The centres of a live panel's 3-D axes as fractions of its figure (top left origin)."""
+    import json
+
+    found = panel.locator(".motionlib-views")
+    if not found.count():
+        return []
+    return json.loads(found.first.text_content() or "[]")
+
+
 def main_canvas(panel):
     """The canvas ipympl paints the figure on (the one with the most paintings)."""
     index = panel.evaluate(

@@ -1,5 +1,5 @@
 """Each lesson in a real JupyterLab: runs clean, every slider of every explorer redraws its
-picture, Lesson 1's points follow the mouse, 3-D views turn when dragged, animations step.
+picture, Lesson 1's points follow the mouse, every 3-D view turns when dragged, animations step.
 
 Explorers are live (ipympl canvases, :mod:`motionlib.viz._explorer`): a picture is the
 explorer's canvas as painted in the page. One JupyterLab session serves all five lessons.
@@ -15,8 +15,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 LESSONS = sorted(p.name for p in (ROOT / "lessons").glob("*.ipynb"))
 
-#: The lessons whose first explorer shows a 3-D view.
-TURNING = ("03_quaternions.ipynb", "04_path_following.ipynb")
+#: The lessons with 3-D views, and how many of their explorers show one at least.
+TURNING = {"03_quaternions.ipynb": 3, "04_path_following.ipynb": 5}
 
 #: Seconds without a new picture (the kernel idle) after which a panel counts as settled: the
 #: picture of a step comes within a few ms of the kernel's idle status.
@@ -52,15 +52,23 @@ def check_drag_moves_points(page, name):
     assert dragged >= 7, f"{name}: only {dragged} explorers have draggable points"
 
 
-def check_3d_view_turns(page, name):
-    panel = lab_ui.explorers(page)[0]
-    lab_ui.settle(page, panel, QUIET)
-    readouts = panel.locator(".widget-readout").all_inner_texts()
-    before = lab_ui.picture(panel)
-    lab_ui.drag_on_canvas(page, panel, (0.5, 0.55), (80.0, 10.0))
-    lab_ui.settle(page, panel, QUIET)
-    assert lab_ui.picture(panel) != before, f"{name}: the 3-D view did not turn"
-    assert panel.locator(".widget-readout").all_inner_texts() == readouts, "no slider moved"
+def check_3d_views_turn(page, name):
+    """Every 3-D view of every explorer turns when dragged from its centre; no slider moves."""
+    turning = 0
+    for i, panel in enumerate(lab_ui.explorers(page)):
+        centres = lab_ui.views(panel)
+        turning += bool(centres)
+        for k, centre in enumerate(centres):
+            lab_ui.settle(page, panel, QUIET)
+            readouts = panel.locator(".widget-readout").all_inner_texts()
+            before = lab_ui.picture(panel)
+            lab_ui.drag_on_canvas(page, panel, tuple(centre), (60.0, 10.0))
+            lab_ui.settle(page, panel, QUIET)
+            where = f"{name} explorer {i} view {k}"
+            assert lab_ui.picture(panel) != before, f"{where}: the 3-D view did not turn"
+            after = panel.locator(".widget-readout").all_inner_texts()
+            assert after == readouts, f"{where}: a slider moved"
+    assert turning >= TURNING[name], f"{name}: only {turning} explorers with a 3-D view"
 
 
 @pytest.mark.spread  # a worker that takes a lesson starts its own JupyterLab
@@ -84,7 +92,7 @@ def test_lesson_runs_and_every_explorer_responds(live_page, lab, name):
         if name.startswith("01_"):
             check_drag_moves_points(page, name)
         if name in TURNING:
-            check_3d_view_turns(page, name)
+            check_3d_views_turn(page, name)
         lab_ui.screenshot(page, shots, f"{Path(name).stem}-after-sliders")
 
         assert page.locator(lab_ui.ANIMATION_FRAME).count() > 0, f"{name}: no animation"
