@@ -196,7 +196,7 @@ def kernel_step_costs(repeats: int = 5) -> dict[str, tuple[float, float]]:
     A step is: set the slider one step on (``refresh`` runs ``update`` and draws), then what
     the browser's request for a picture makes the kernel do, until the PNG is ready to send.
     *before*: ipympl's plain ``Canvas`` (``draw_idle``, then a full draw and a PNG at zlib's
-    default level); *now*: :class:`motionlib.viz._blit.LiveCanvas`. Each explorer is built
+    default level); *now*: :class:`motionlib.viz._live_canvas.LiveCanvas`. Each explorer is built
     once with each canvas and their steps alternate, so that a busy machine slows both alike.
     The browser is taken as present (no data-URL copy of each picture is encoded).
     """
@@ -209,10 +209,12 @@ def kernel_step_costs(repeats: int = 5) -> dict[str, tuple[float, float]]:
     os.environ["MOTIONLIB_VIZ"] = "live"
     from ipympl.backend_nbagg import Canvas
 
-    from motionlib.viz import _blit
+    from motionlib.viz import _live_canvas
 
     def build(module: str, name: str, args: tuple, plain: bool):
-        with mock.patch.object(_blit, "LiveCanvas", Canvas if plain else _blit.LiveCanvas):
+        with mock.patch.object(
+            _live_canvas, "LiveCanvas", Canvas if plain else _live_canvas.LiveCanvas
+        ):
             panel = getattr(importlib.import_module(f"motionlib.viz.{module}"), name)(*args)
         panel.figure.canvas.syncing_data_url = False
         return panel

@@ -145,7 +145,7 @@ def _install():
     BaseComm.publish_msg = comm_publish
 
     from ipympl.backend_nbagg import Canvas
-    from motionlib.viz import _blit, _explorer
+    from motionlib.viz import _explorer, _live_canvas
 
     refresh = _explorer.LivePanel.refresh
 
@@ -168,7 +168,7 @@ def _install():
             _stamp("refresh_done")
 
     _explorer.LivePanel.refresh = panel_refresh
-    canvas = _blit.LiveCanvas
+    canvas = _live_canvas.LiveCanvas
 
     def wrap(owner, name, before=None, after=None):
         original = getattr(owner, name)

@@ -1,9 +1,13 @@
-"""A live canvas that answers a slider step quickly: blitting of 2-D and 3-D axes, a fast PNG.
+"""Blitting: a slider step drawn by repainting only what changed, with a full draw's picture.
 
-A slider step of a live explorer changes the data of a few artists. Drawing the whole figure
-again re-renders everything else too (tick labels, legends, titles: most of the cost), and
-ipympl then sends the picture as a PNG compressed at zlib's default level. :class:`LiveCanvas`
-(an ipympl ``Canvas``) does less, with the same picture as a result:
+A slider step of an explorer changes the data of a few artists. Drawing the whole figure again
+re-renders everything else too (tick labels, legends, titles: most of the cost). The
+:class:`Blitting` mixin gives a matplotlib Agg canvas (one with ``get_renderer``,
+``copy_from_bbox`` and ``restore_region``) a ``draw_changed()`` that does less, with the same
+picture as a result. Two canvases use it: ``LiveCanvas`` (:mod:`motionlib.viz._live_canvas`,
+an ipympl widget in a live kernel, which also sends fast-compressed PNGs) and
+:class:`BlittingCanvas` (a plain Agg canvas: the static site's precomputed pictures, no ipympl
+needed). How they work:
 
 - **Front and background.** Artists an update changed (found by their ``stale`` flag, or a
   part's: a legend's text) form the *front*; so does every artist painted after (above) a front
@@ -13,7 +17,7 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
   paints the background with the front left out (``set_animated``), keeps a copy of it
   (``copy_from_bbox``), then paints the front in paint order: the full draw's picture, since no
   background artist above a front one touches it.
-- **Blit.** :meth:`LiveCanvas.draw_changed` restores the kept background and paints only the
+- **Blit.** :meth:`Blitting.draw_changed` restores the kept background and paints only the
   front, when that gives the full draw's picture: no limits, size, resolution, axes position,
   set of artists or order of the background's artists changed, no images or layout engine, no
   overlapping axes, figure texts clear of the axes. An artist new to the front widens it (one
@@ -47,24 +51,19 @@ ipympl then sends the picture as a PNG compressed at zlib's default level. :clas
   against every other axes' tight bounding box and every figure text (else a full draw).
   Only 2-D axes are drawn anew so; otherwise (size, layout, a 3-D view) the figure is drawn
   in full.
-- **Fast PNG.** Pictures (full or, as ipympl does, the difference to the last one) are encoded
-  with zlib level 1 (PIL ``compress_level=1``): several times faster than the default level for
-  a somewhat larger image, which a local browser receives at once.
 
 References: matplotlib's "Faster rendering by using blitting" (``copy_from_bbox``,
-``restore_region``, ``draw_artist``), and its WebAgg protocol (a ``full`` or ``diff`` image mode
-followed by a PNG).
+``restore_region``, ``draw_artist``).
 """
 
 from __future__ import annotations
 
-from io import BytesIO
 from operator import attrgetter
 from typing import Any
 
 import numpy as np
-from ipympl.backend_nbagg import Canvas
 from matplotlib.axis import Axis
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import Collection
 from matplotlib.image import AxesImage
 from matplotlib.layout_engine import PlaceHolderLayoutEngine
@@ -74,10 +73,6 @@ from matplotlib.patches import Patch
 from matplotlib.text import Text
 from matplotlib.transforms import Bbox
 from mpl_toolkits.mplot3d import art3d, proj3d
-from PIL import Image
-
-#: zlib level of the PNG pictures sent to the browser (1: fastest).
-PNG_LEVEL = 1
 
 
 def paint_order(ax) -> list[Any]:
@@ -330,15 +325,16 @@ def _title_places(ax) -> list[tuple[float, float]]:
     return [tuple(t.get_position()) for t in (ax.title, ax._left_title, ax._right_title)]
 
 
-class LiveCanvas(Canvas):
-    """An ipympl canvas that blits slider steps (2-D, and 3-D with a fixed view) and sends
-    fast-compressed PNGs.
+class Blitting:
+    """Blitting of slider steps (2-D axes, and 3-D with a fixed view) for an Agg canvas.
 
-    ``draw()`` is a full draw that also keeps the background; ``draw_changed()`` is what a live
-    explorer calls after ``update``: a blit when it gives the full draw's picture, else a full
-    draw. Both send the picture to the browser at once. A ``draw`` request from the browser
-    (after ``draw_idle``, e.g. while a point is dragged or a 3-D view turned) is answered by
-    ``draw_changed`` too.
+    Put before the canvas class in the bases (``class C(Blitting, FigureCanvasAgg)``): it uses
+    only what ``FigureCanvasAgg`` has (``figure``, ``get_renderer``, ``copy_from_bbox``,
+    ``restore_region``, its ``draw`` for a figure a blit cannot make). ``draw()`` is a full
+    draw that also keeps the background; ``draw_changed()`` is what an explorer calls after
+    ``update``: a blit when it gives the full draw's picture, else a full draw. Either way the
+    picture ends in the canvas' buffer (``buffer_rgba``), and :meth:`_picture_ready` is told
+    (a live canvas sends it to the browser then).
     """
 
     def __init__(self, figure, *args: Any, **kwargs: Any) -> None:
@@ -426,6 +422,11 @@ class LiveCanvas(Canvas):
         texts = sorted(fig.texts, key=attrgetter("zorder"))
         return inside + [t for t in texts if id(t) in self._front]
 
+    def _picture_ready(self) -> None:
+        """A new picture made by :meth:`draw` or :meth:`draw_changed` is in the buffer (a
+        live canvas sends it). Not called after a plain draw (:meth:`_plain_draw`): the
+        canvas' own ``draw`` announces its picture as it always does."""
+
     def _plain_draw(self) -> None:
         """The figure drawn as any canvas draws it, with nothing kept for a blit."""
         self._background = None
@@ -463,7 +464,6 @@ class LiveCanvas(Canvas):
         for artist in front:
             artist.set_animated(True)
         try:
-            self._png_is_old = True
             renderer = self.get_renderer()
             renderer.clear()
             self.figure.patch.draw(renderer)
@@ -482,7 +482,7 @@ class LiveCanvas(Canvas):
             if not _is_3d(ax)  # only 2-D axes are drawn anew alone
         }
         self._settle()
-        self.manager.refresh_all()
+        self._picture_ready()
 
     def _paint(self, artists: list[Any]) -> None:
         renderer = self.get_renderer()
@@ -709,7 +709,6 @@ class LiveCanvas(Canvas):
             self._front = need
             self.draw()
             return
-        self._png_is_old = True
         self._place_titles()
         if changed:
             found = self._redraw_regions(changed)
@@ -730,41 +729,14 @@ class LiveCanvas(Canvas):
             self._paint(self._front_in_order())
             self.last_draw = "blit"
         self._settle()
-        self.manager.refresh_all()
+        self._picture_ready()
 
-    def handle_draw(self, event: dict) -> None:
-        """The browser asks for a picture (after ``draw_idle``): send only what changed."""
-        self.draw_changed()
 
-    # ----------------------------------------------------------------------------------------
-    # the picture sent to the browser
-    # ----------------------------------------------------------------------------------------
+class BlittingCanvas(Blitting, FigureCanvasAgg):
+    """A plain Agg canvas (no widget) that blits slider steps: the static site's explorers.
 
-    def get_diff_image(self) -> bytes | None:
-        """The next picture as a PNG at zlib level :data:`PNG_LEVEL`: the whole picture, or
-        (ipympl's ``diff`` mode) only the pixels changed since the last one, the rest left
-        transparent; None when nothing new was drawn."""
-        if not self._png_is_old:
-            return None
-        rgba = np.asarray(self.get_renderer().buffer_rgba())
-        words = rgba.view(np.uint32)[..., 0]
-        whole = (
-            self._force_full
-            or words.shape != self._last_buff.shape
-            or bool(np.any(rgba[..., 3] != 255))
-        )
-        if whole:
-            self.set_image_mode("full")
-            picture = words
-        else:
-            self.set_image_mode("diff")
-            picture = np.where(words != self._last_buff, words, np.uint32(0))
-        self._last_buff = words.copy()
-        self._force_full = False
-        self._png_is_old = False
-        image = Image.fromarray(
-            np.ascontiguousarray(picture).view(np.uint8).reshape(*picture.shape, 4)
-        )
-        with BytesIO() as out:
-            image.save(out, format="png", compress_level=PNG_LEVEL)
-            return out.getvalue()
+    After ``update(**values)``, ``draw_changed()`` leaves in ``buffer_rgba()`` exactly the
+    picture a full draw would (most steps by a blit), for the site to encode as a PNG; a
+    figure a blit cannot make (a layout engine that places the axes at each draw, images,
+    overlapping axes) is drawn in full by ``FigureCanvasAgg.draw``.
+    """

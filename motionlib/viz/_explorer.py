@@ -111,7 +111,7 @@ def _live_figure(width: float, height: float):
     from ipympl.backend_nbagg import FigureManager
     from matplotlib.figure import Figure
 
-    from ._blit import LiveCanvas
+    from ._live_canvas import LiveCanvas
 
     fig = Figure(figsize=(width, height))
     canvas = LiveCanvas(fig)
