@@ -1,0 +1,240 @@
+"""The static site's explorer pictures, blitted, are exactly full draws of fresh figures.
+
+On the site (``MOTIONLIB_VIZ=site``) an explorer declared by ``explorer(setup, ...)`` builds one
+figure and, for each precomputed picture, updates it and repaints only what changed over the
+kept background (``motionlib.viz._blit``). Each picture the page holds must be what a full
+draw of a new figure, built by the same setup and updated once with the same values, gives:
+no earlier step leaves a trace, and no blit paints a pixel differently. And the blit must be
+what made most of the pictures (a silent fall back to full draws would pass the first check).
+"""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import ast
+import base64
+import inspect
+import io
+import json
+import re
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from PIL import Image
+
+from motionlib import coaster
+from motionlib.viz import _explorer, _precomputed
+from motionlib.viz import arclength as l2
+from motionlib.viz import easing as l5
+from motionlib.viz import interpolation as l1
+from motionlib.viz import paths as l4
+from motionlib.viz import rotation as l3
+
+MODULES = {"l1": l1, "l2": l2, "l3": l3, "l4": l4, "l5": l5}
+
+#: Every explorer declared with ``explorer(setup, ...)``, by module and name (a variant after
+#: ``-``), made with the arguments the lessons use where it needs some.
+EXPLORERS = {
+    "l1.bernstein_explorer": l1.bernstein_explorer,
+    "l1.curve_explorer": lambda: l1.curve_explorer("bezier"),
+    "l1.curve_explorer-polyline": lambda: l1.curve_explorer("polyline"),
+    "l1.hermite_explorer": l1.hermite_explorer,
+    "l1.de_casteljau_explorer": l1.de_casteljau_explorer,
+    "l1.catmull_rom_explorer": l1.catmull_rom_explorer,
+    "l1.kochanek_bartels_explorer": l1.kochanek_bartels_explorer,
+    "l1.blended_parabolas_explorer": l1.blended_parabolas_explorer,
+    "l1.bspline_explorer": l1.bspline_explorer,
+    "l1.nurbs_explorer": l1.nurbs_explorer,
+    "l1.multiplicity_explorer": l1.multiplicity_explorer,
+    "l2.gauss_explorer": l2.gauss_explorer,
+    "l2.table_explorer": l2.table_explorer,
+    "l2.tolerance_explorer": l2.tolerance_explorer,
+    "l2.inverse_explorer": l2.inverse_explorer,
+    "l3.euler_explorer": l3.euler_explorer,
+    "l3.quaternion_explorer": l3.quaternion_explorer,
+    "l3.flight_explorer": l3.flight_explorer,
+    "l3.interpolation_speed_explorer": l3.interpolation_speed_explorer,
+    "l4.frame_explorer": l4.frame_explorer,
+    "l4.lean_explorer": l4.lean_explorer,
+    "l4.banking_explorer": l4.banking_explorer,
+    "l4.flight_explorer": l4.flight_explorer,
+    "l4.smoothing_explorer": l4.smoothing_explorer,
+    "l4.path_editor": l4.path_editor,
+    "l4.ride_explorer": lambda: l4.ride_explorer(
+        coaster.Ride(coaster.closed_track(l4.COASTER_POINTS))
+    ),
+    "l5.cubic_explorer": l5.cubic_explorer,
+    "l5.sinusoidal_pieces_explorer": l5.sinusoidal_pieces_explorer,
+    "l5.constant_acceleration_explorer": l5.constant_acceleration_explorer,
+    "l5.ease_explorer": l5.ease_explorer,
+    "l5.velocity_explorer": l5.velocity_explorer,
+    "l5.position_time_explorer": l5.position_time_explorer,
+}
+
+#: The least share of an explorer's pictures a blit must have made ("blit", or "axes": the
+#: axes whose limits changed drawn anew, the rest blitted). The first picture is a full draw,
+#: and so is the first change of each artist (it joins the front).
+BLITTED = 0.5
+
+
+def declared_explorers() -> set[str]:
+    """The public functions of the lessons' picture modules that call ``explorer(...)``,
+    directly or through another function of their module (read from their source)."""
+    found = set()
+    for short, module in MODULES.items():
+        tree = ast.parse(Path(module.__file__).read_text())
+        functions = {node.name: node for node in tree.body if isinstance(node, ast.FunctionDef)}
+
+        def called(function):
+            return {
+                node.func.id
+                for node in ast.walk(function)
+                if isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+            }
+
+        calling = {"explorer"}
+        while True:
+            more = {name for name, f in functions.items() if called(f) & calling} - calling
+            if not more:
+                break
+            calling |= more
+        found |= {f"{short}.{name}" for name in calling & set(functions) if name[0] != "_"}
+    return found
+
+
+def test_every_explorer_declared_with_a_setup_is_checked():
+    assert {name.split("-")[0] for name in EXPLORERS} == declared_explorers()
+
+
+class Declared(NamedTuple):
+    """What an explorer declared: its ``setup``, its figure size and its controls."""
+
+    setup: Any
+    size: tuple[float, float]
+    controls: dict[str, Any]
+
+
+#: How ``explorer`` is called (read before any test replaces it).
+SIGNATURE = inspect.signature(_explorer.explorer)
+
+
+def _declare(setup, *args: Any, **kwargs: Any) -> Declared:
+    bound = SIGNATURE.bind(setup, *args, **kwargs)
+    bound.apply_defaults()
+    return Declared(setup, tuple(bound.arguments["size"]), bound.arguments["controls"])
+
+
+def _patch_explorer(monkeypatch, replacement) -> None:
+    """Every way a lesson module reaches ``explorer`` (its own name, or a function's
+    ``from ._explorer import explorer``) leads to ``replacement``."""
+    monkeypatch.setattr(_explorer, "explorer", replacement)
+    for module in MODULES.values():
+        if hasattr(module, "explorer"):
+            monkeypatch.setattr(module, "explorer", replacement)
+
+
+def declaration(make) -> Declared:
+    """The declaration ``make()`` passes to ``explorer``, made anew (a fresh ``setup``, with
+    fresh state), without showing anything."""
+    found = []
+    with pytest.MonkeyPatch.context() as patch:
+        _patch_explorer(patch, lambda *args, **kwargs: found.append(_declare(*args, **kwargs)))
+        make()
+    assert len(found) == 1
+    return found[0]
+
+
+def full_draw(make, values: dict[str, Any]) -> np.ndarray:
+    """The oracle: a new figure on a plain Agg canvas (no blitting), built by a fresh setup,
+    updated once with ``values``, drawn in full: its RGBA pixels."""
+    declared = declaration(make)
+    fig = Figure(figsize=declared.size, dpi=_precomputed.DPI)
+    canvas = FigureCanvasAgg(fig)
+    update, _ = _explorer._setup_result(declared.setup(fig))
+    update(**values)
+    assert type(fig.canvas) is FigureCanvasAgg and not hasattr(canvas, "draw_changed")
+    canvas.draw()
+    return np.asarray(canvas.buffer_rgba()).copy()
+
+
+def decoded(uri: str) -> np.ndarray:
+    """A PNG data URI's pixels as RGBA."""
+    data = base64.b64decode(uri.split(",", 1)[1])
+    return np.asarray(Image.open(io.BytesIO(data)).convert("RGBA"))
+
+
+def payload(html: str) -> dict:
+    found = re.search(r'<script type="application/json">(.*?)</script>', html, re.DOTALL)
+    return json.loads(found.group(1).replace("<\\/", "</"))
+
+
+def site_pictures(make, monkeypatch) -> tuple[dict, dict[str, list], list[str]]:
+    """The explorer shown on the site: its page's data, each control's step values, and how
+    each picture was made (its figure canvas' ``last_draw`` after each render; ``""`` when
+    the canvas does not say)."""
+    monkeypatch.setenv("MOTIONLIB_VIZ", "site")
+    real_explorer, real_player = _explorer.explorer, _precomputed.player_html
+    figures: list[Any] = []
+    kinds: list[str] = []
+    steps: dict[str, list] = {}
+
+    def explorer(setup, *args: Any, **kwargs: Any):
+        def watched(fig):
+            figures.append(fig)
+            return setup(fig)
+
+        return real_explorer(watched, *args, **kwargs)
+
+    def player(render, controls):
+        steps.update({name: _precomputed.steps(c) for name, c in controls.items()})
+
+        def counted(values):
+            picture = render(values)
+            kinds.append(getattr(figures[-1].canvas, "last_draw", ""))
+            return picture
+
+        return real_player(counted, controls)
+
+    with monkeypatch.context() as patch:
+        _patch_explorer(patch, explorer)
+        patch.setattr(_precomputed, "player_html", player)
+        panel = make()
+    assert len(figures) == 1
+    return payload(panel.html), steps, kinds
+
+
+@pytest.fixture
+def no_figures_left():
+    plt.close("all")
+    yield
+    plt.close("all")
+
+
+@pytest.mark.parametrize("name", EXPLORERS)
+def test_every_site_picture_is_the_full_draw_of_a_fresh_figure(name, monkeypatch, no_figures_left):
+    make = EXPLORERS[name]
+    data, steps, kinds = site_pictures(make, monkeypatch)
+    names = list(steps)
+    start = {n: steps[n][i] for n, i in zip(names, data["start"], strict=True)}
+    assert len(kinds) == len(data["pictures"])
+    checked = set()
+    for i, n in enumerate(names):
+        for j, value in enumerate(steps[n]):
+            k = data["index"][i][j]
+            if k in checked:
+                continue
+            checked.add(k)
+            values = {**start, n: value}
+            expected, got = full_draw(make, values), decoded(data["pictures"][k])
+            assert got.shape == expected.shape, values
+            differing = np.count_nonzero(np.any(got != expected, axis=2))
+            assert differing == 0, f"{values} ({kinds[k]}): {differing} pixels differ"
+    assert checked == set(range(len(data["pictures"])))
+    blitted = sum(kind in ("blit", "axes") for kind in kinds)
+    assert blitted >= BLITTED * len(kinds), kinds
