@@ -81,6 +81,17 @@ EXPLORERS = {
 #: axes whose limits changed drawn anew, the rest blitted). The first picture is a full draw,
 #: and so is the first change of each artist (it joins the front).
 BLITTED = 0.5
+#: Explorers whose site steps a blit cannot make as often, and why.
+BLITTED_LESS = {
+    # each step shows lines no earlier step showed (a higher degree): they join the front, in
+    # a full draw each
+    "l1.bernstein_explorer": 0.0,
+    # its steps show and hide panels (an invisible axes): never blitted, live neither
+    "l1.multiplicity_explorer": 0.0,
+    # a step far along t1 or t2 moves a panel's limits so far that the region drawn anew
+    # reaches another axes: a full draw
+    "l5.constant_acceleration_explorer": 1 / 3,
+}
 
 
 def declared_explorers() -> set[str]:
@@ -216,6 +227,7 @@ def no_figures_left():
     plt.close("all")
 
 
+@pytest.mark.spread  # about 1 to 4 s each: the workers share them out
 @pytest.mark.parametrize("name", EXPLORERS)
 def test_every_site_picture_is_the_full_draw_of_a_fresh_figure(name, monkeypatch, no_figures_left):
     make = EXPLORERS[name]
@@ -237,4 +249,4 @@ def test_every_site_picture_is_the_full_draw_of_a_fresh_figure(name, monkeypatch
             assert differing == 0, f"{values} ({kinds[k]}): {differing} pixels differ"
     assert checked == set(range(len(data["pictures"])))
     blitted = sum(kind in ("blit", "axes") for kind in kinds)
-    assert blitted >= BLITTED * len(kinds), kinds
+    assert blitted >= BLITTED_LESS.get(name, BLITTED) * len(kinds), kinds

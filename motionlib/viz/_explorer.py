@@ -16,7 +16,8 @@ declaration serves three places:
 
 The environment variable ``MOTIONLIB_VIZ`` forces a mode: ``live`` or ``static``; ``site`` (set
 by the static-site builder) shows precomputed pictures under page sliders instead of a widget
-(:mod:`motionlib.viz._precomputed`).
+(:mod:`motionlib.viz._precomputed`), made from one figure that blits its steps (a
+:class:`motionlib.viz._blit.BlittingCanvas`, the live canvas' drawing without the widget).
 """
 
 from __future__ import annotations
@@ -296,18 +297,22 @@ def explorer(
     from IPython.display import display
 
     if site_mode():
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
-        from ._precomputed import show_player
+        from ._blit import BlittingCanvas
+        from ._precomputed import DPI, show_player
 
-        fig = Figure(figsize=size)
-        FigureCanvasAgg(fig)
+        # One figure at the pictures' resolution for every picture: each step repaints only
+        # what its update changed over the kept background, when that is the full draw's
+        # picture (see motionlib.viz._blit), else draws the whole figure.
+        fig = Figure(figsize=size, dpi=DPI)
+        canvas = BlittingCanvas(fig)
         update, _ = _setup_result(setup(fig))
 
-        def render(values: dict[str, Any]):
+        def render(values: dict[str, Any]) -> np.ndarray:
             update(**values)
-            return fig
+            canvas.draw_changed()
+            return np.asarray(canvas.buffer_rgba())
 
         return show_player(render, controls)
     if not live_mode():

@@ -5,6 +5,14 @@ When the static site is built (``MOTIONLIB_VIZ=site``), an explorer does not sho
 other controls at their starting values, and shows them under HTML range inputs with a short
 inline script that swaps the picture. Everything is inside the page (PNG data URIs), so it works
 offline and from ``file://``.
+
+An explorer declared by a ``setup`` (:func:`motionlib.viz.explorer`) keeps one figure on a
+:class:`motionlib.viz._blit.BlittingCanvas` and hands over each picture's pixels as drawn: most
+steps repaint only what they changed over the kept background, with a full draw's picture,
+instead of re-rendering every tick label and title that never changes (Lesson 1: about 25 ms
+a picture instead of 39; much of the rest is legends painted again over moved data). An
+explorer written as a draw function makes a new figure for each picture, saved here by a full
+draw.
 """
 
 from __future__ import annotations
@@ -17,11 +25,16 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from PIL import Image
 
 #: At most this many values per slider (evenly spread over its range, its start among them).
 MAX_STEPS = 6
 #: Resolution of the precomputed pictures (matplotlib's inline pictures are 72 dpi too).
 DPI = 72
+#: zlib level of the PNG pictures an explorer drew itself (:func:`encode_rgba`): zlib's default,
+#: as ``savefig`` uses. Level 1 encodes a picture about 1 ms faster (of some 25 ms per picture)
+#: but makes it about 5 % larger; 9 saves 3 % more for five times the time.
+PNG_LEVEL = 6
 
 _SCRIPT = """
 (function () {
@@ -99,18 +112,39 @@ def drop_placeholder_layout(fig) -> None:
         fig.set_layout_engine(None)
 
 
-def _png(fig) -> str:
-    drop_placeholder_layout(fig)
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=DPI)
-    return "data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
+def _png(picture: Any) -> str:
+    """A picture as a PNG data URI: an RGBA array as it is (an explorer drew it already, see
+    :func:`encode_rgba`), or a figure saved at :data:`DPI` (a full draw)."""
+    if isinstance(picture, np.ndarray):
+        data = encode_rgba(picture)
+    else:
+        drop_placeholder_layout(picture)
+        buffer = io.BytesIO()
+        picture.savefig(buffer, format="png", dpi=DPI)
+        data = buffer.getvalue()
+    return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
+
+
+def encode_rgba(rgba: np.ndarray) -> bytes:
+    """An ``(height, width, 4)`` RGBA picture (a canvas' ``buffer_rgba()``) as PNG bytes at
+    zlib level :data:`PNG_LEVEL`; an opaque picture (every alpha 255, as a figure on its white
+    patch is) without its alpha channel, which decodes to the same pixels and is about a tenth
+    smaller."""
+    pixels = np.ascontiguousarray(rgba, dtype=np.uint8)
+    if np.all(pixels[..., 3] == 255):
+        pixels = np.ascontiguousarray(pixels[..., :3])
+    with io.BytesIO() as out:
+        Image.fromarray(pixels).save(out, format="png", compress_level=PNG_LEVEL)
+        return out.getvalue()
 
 
 def player_html(render: Callable[[dict[str, Any]], Any], controls: dict[str, Any]) -> str:
     """The HTML of a precomputed explorer.
 
-    ``render(values)`` returns a figure drawn for ``values`` (all controls by name); it is
-    saved as a PNG data URI and may be reused by the next call.
+    ``render(values)`` (all controls by name) returns the picture for ``values``: a figure
+    drawn for them (saved as a PNG here, by a full draw), or the RGBA pixels of one already
+    drawn (an explorer that blits its steps). Either may be reused by the next call: each is
+    encoded as a PNG data URI before the next.
     """
     names = list(controls)
     values = {name: steps(controls[name]) for name in names}
