@@ -35,6 +35,7 @@ from motionlib.viz import easing as l5
 from motionlib.viz import interpolation as l1
 from motionlib.viz import paths as l4
 from motionlib.viz import rotation as l3
+from motionlib.viz._common import float_slider
 
 MODULES = {"l1": l1, "l2": l2, "l3": l3, "l4": l4, "l5": l5}
 
@@ -161,16 +162,17 @@ def declaration(make) -> Declared:
     return found[0]
 
 
-def full_draw(make, values: dict[str, Any]) -> np.ndarray:
+def full_draw(make, values: dict[str, Any], draws: int = 1) -> np.ndarray:
     """The oracle: a new figure on a plain Agg canvas (no blitting), built by a fresh setup,
-    updated once with ``values``, drawn in full: its RGBA pixels."""
+    updated once with ``values``, drawn in full (``draws`` times): its RGBA pixels."""
     declared = declaration(make)
     fig = Figure(figsize=declared.size, dpi=_precomputed.DPI)
     canvas = FigureCanvasAgg(fig)
     update, _ = _explorer._setup_result(declared.setup(fig))
     update(**values)
     assert type(fig.canvas) is FigureCanvasAgg and not hasattr(canvas, "draw_changed")
-    canvas.draw()
+    for _ in range(draws):
+        canvas.draw()
     return np.asarray(canvas.buffer_rgba()).copy()
 
 
@@ -250,3 +252,54 @@ def test_every_site_picture_is_the_full_draw_of_a_fresh_figure(name, monkeypatch
     assert checked == set(range(len(data["pictures"])))
     blitted = sum(kind in ("blit", "axes") for kind in kinds)
     assert blitted >= BLITTED_LESS.get(name, BLITTED) * len(kinds), kinds
+
+
+def _toy_explorer(layout: str):
+    """A one-line explorer whose figure is laid out by ``tight_layout()`` once (``"once"``: a
+    placeholder engine stays) or by a layout engine at every draw."""
+
+    def setup(fig):
+        ax = fig.add_subplot()
+        (line,) = ax.plot([0, 1], [0, 0])
+        ax.set_ylim(-1, 1)
+        ax.set_title("a toy")
+        if layout == "once":
+            fig.tight_layout()
+        else:
+            fig.set_layout_engine(layout)
+
+        def update(a: float) -> None:
+            line.set_ydata([0, a])
+
+        return update
+
+    # through the module's name, as the lessons' modules reach it (the tests replace it there)
+    return _explorer.explorer(setup, (3.0, 2.0), a=float_slider(0.0, -1.0, 1.0, 0.25, "a"))
+
+
+def test_a_figure_laid_out_by_tight_layout_once_is_blitted(monkeypatch, no_figures_left):
+    """``tight_layout()`` in the setup leaves a placeholder engine, which does nothing at a
+    draw: the steps are blitted, each picture a fresh figure's full draw."""
+    make = lambda: _toy_explorer("once")  # noqa: E731
+    data, steps, kinds = site_pictures(make, monkeypatch)
+    assert len(data["pictures"]) == len(steps["a"]) > 3
+    for value, k in zip(steps["a"], data["index"][0], strict=True):
+        assert np.array_equal(decoded(data["pictures"][k]), full_draw(make, {"a": value})), value
+    assert kinds.count("blit") >= len(kinds) - 2, kinds
+
+
+@pytest.mark.parametrize("layout", ["constrained", "tight"])
+def test_a_figure_laid_out_at_each_draw_is_drawn_in_full_by_its_layout_engine(
+    layout, monkeypatch, no_figures_left
+):
+    """A layout engine that places the axes at each draw rules out a blit: every picture is a
+    full draw, the engine run before it. Such an engine settles over a few draws (each starts
+    from the positions the last one left: the first pictures of a fresh figure differ by a
+    few hundred pixels), so picture ``k``, made by the site's one figure's ``k + 1``-th draw,
+    is a fresh figure's ``k + 1``-th draw (the toy's layout does not depend on its value)."""
+    make = lambda: _toy_explorer(layout)  # noqa: E731
+    data, steps, kinds = site_pictures(make, monkeypatch)
+    assert set(kinds) == {"full"}, kinds
+    for value, k in zip(steps["a"], data["index"][0], strict=True):
+        expected = full_draw(make, {"a": value}, draws=k + 1)
+        assert np.array_equal(decoded(data["pictures"][k]), expected), value

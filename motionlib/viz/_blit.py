@@ -435,7 +435,8 @@ class Blitting:
         self._settle()
 
     def draw(self) -> None:
-        """Draw the whole figure (keeping the background of the front artists) and send it.
+        """Draw the whole figure, keeping the background of the front artists (then
+        :meth:`_picture_ready`).
 
         The front is first widened to every artist painted after a front one that may touch it
         (extents and paint order as they are now), so that painting the background, then the
@@ -677,7 +678,7 @@ class Blitting:
         self._paint(self._front_in_order())
 
     def draw_changed(self) -> None:
-        """Send the picture after an update: a blit when it equals a full draw, else a full draw.
+        """Make the picture after an update: a blit when it equals a full draw, else a full draw.
 
         An artist that changed for the first time, or that a front artist now touches from
         below, joins the front (one full draw); after that its changes are blitted. Axes whose
