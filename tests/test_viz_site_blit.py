@@ -163,12 +163,14 @@ def declaration(make) -> Declared:
 
 
 def full_draw(make, values: dict[str, Any], draws: int = 1) -> np.ndarray:
-    """The oracle: a new figure on a plain Agg canvas (no blitting), built by a fresh setup,
-    updated once with ``values``, drawn in full (``draws`` times): its RGBA pixels."""
+    """The oracle: a new figure on a plain Agg canvas (no blitting), built by a fresh setup
+    (at matplotlib's resolution, as the site's), updated once with ``values``, drawn in full
+    (``draws`` times) at the pictures' resolution: its RGBA pixels."""
     declared = declaration(make)
-    fig = Figure(figsize=declared.size, dpi=_precomputed.DPI)
+    fig = Figure(figsize=declared.size)
     canvas = FigureCanvasAgg(fig)
     update, _ = _explorer._setup_result(declared.setup(fig))
+    fig.set_dpi(_precomputed.DPI)
     update(**values)
     assert type(fig.canvas) is FigureCanvasAgg and not hasattr(canvas, "draw_changed")
     for _ in range(draws):
@@ -250,6 +252,14 @@ def test_every_site_picture_is_the_full_draw_of_a_fresh_figure(name, monkeypatch
             differing = np.count_nonzero(np.any(got != expected, axis=2))
             assert differing == 0, f"{values} ({kinds[k]}): {differing} pixels differ"
     assert checked == set(range(len(data["pictures"])))
+    # ... and the first is what the site made before it blitted: a fresh figure saved
+    declared = declaration(make)
+    fig = Figure(figsize=declared.size)
+    FigureCanvasAgg(fig)
+    update, _ = _explorer._setup_result(declared.setup(fig))
+    update(**start)
+    saved = decoded(_precomputed._png(fig))
+    assert np.array_equal(decoded(data["pictures"][data["index"][0][data["start"][0]]]), saved)
     blitted = sum(kind in ("blit", "axes") for kind in kinds)
     assert blitted >= BLITTED_LESS.get(name, BLITTED) * len(kinds), kinds
 

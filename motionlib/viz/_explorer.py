@@ -302,12 +302,15 @@ def explorer(
         from ._blit import BlittingCanvas
         from ._precomputed import DPI, show_player
 
-        # One figure at the pictures' resolution for every picture: each step repaints only
-        # what its update changed over the kept background, when that is the full draw's
-        # picture (see motionlib.viz._blit), else draws the whole figure.
-        fig = Figure(figsize=size, dpi=DPI)
+        # One figure for every picture: each step repaints only what its update changed over
+        # the kept background, when that is the full draw's picture (see motionlib.viz._blit),
+        # else draws the whole figure. The setup lays the figure out (tight_layout, a pinned
+        # legend) at matplotlib's resolution, as in a notebook and as the pictures always were
+        # (saved at DPI from such a figure); the pictures are drawn at DPI.
+        fig = Figure(figsize=size)
         canvas = BlittingCanvas(fig)
         update, _ = _setup_result(setup(fig))
+        fig.set_dpi(DPI)
 
         def render(values: dict[str, Any]) -> np.ndarray:
             update(**values)
