@@ -87,10 +87,11 @@ BLITTED_LESS = {
     # each step shows lines no earlier step showed (a higher degree): they join the front, in
     # a full draw each
     "l1.bernstein_explorer": 0.0,
-    # its steps show and hide panels (an invisible axes): never blitted, live neither
+    # its steps show and hide panels and place them anew (a hidden axes rules out a blit):
+    # drawn in full, as live
     "l1.multiplicity_explorer": 0.0,
     # a step far along t1 or t2 moves a panel's limits so far that the region drawn anew
-    # reaches another axes: a full draw
+    # reaches another axes, or shows an artist new to the front: a full draw
     "l5.constant_acceleration_explorer": 1 / 3,
 }
 
