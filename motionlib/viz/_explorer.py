@@ -16,7 +16,8 @@ declaration serves three places:
 
 The environment variable ``MOTIONLIB_VIZ`` forces a mode: ``live`` or ``static``; ``site`` (set
 by the static-site builder) shows precomputed pictures under page sliders instead of a widget
-(:mod:`motionlib.viz._precomputed`).
+(:mod:`motionlib.viz._precomputed`), made from one figure that blits its steps (a
+:class:`motionlib.viz._blit.BlittingCanvas`, the live canvas' drawing without the widget).
 """
 
 from __future__ import annotations
@@ -111,7 +112,7 @@ def _live_figure(width: float, height: float):
     from ipympl.backend_nbagg import FigureManager
     from matplotlib.figure import Figure
 
-    from ._blit import LiveCanvas
+    from ._live_canvas import LiveCanvas
 
     fig = Figure(figsize=(width, height))
     canvas = LiveCanvas(fig)
@@ -314,18 +315,25 @@ def explorer(
     from IPython.display import display
 
     if site_mode():
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
-        from ._precomputed import show_player
+        from ._blit import BlittingCanvas
+        from ._precomputed import DPI, show_player
 
+        # One figure for every picture: each step repaints only what its update changed over
+        # the kept background, when that is the full draw's picture (see motionlib.viz._blit),
+        # else draws the whole figure. The setup lays the figure out (tight_layout, a pinned
+        # legend) at matplotlib's resolution, as in a notebook and as the pictures always were
+        # (saved at DPI from such a figure); the pictures are drawn at DPI.
         fig = Figure(figsize=size)
-        FigureCanvasAgg(fig)
+        canvas = BlittingCanvas(fig)
         update, _ = _setup_result(setup(fig))
+        fig.set_dpi(DPI)
 
-        def render(values: dict[str, Any]):
+        def render(values: dict[str, Any]) -> np.ndarray:
             update(**values)
-            return fig
+            canvas.draw_changed()
+            return np.asarray(canvas.buffer_rgba())
 
         return show_player(render, controls)
     if not live_mode():
