@@ -31,6 +31,14 @@ def test_each_precomputed_picture_is_drawn_once(monkeypatch):
 
     def setup(fig):
         seen["draws"] = _counting(fig)
+        seen["made"] = []
+        canvas, draw_changed = fig.canvas, fig.canvas.draw_changed
+
+        def counted() -> None:
+            draw_changed()
+            seen["made"].append(canvas.last_draw)
+
+        canvas.draw_changed = counted
         ax = fig.subplots()
         (line,) = ax.plot([0.0, 1.0], [0.0, 1.0])
         ax.set_title("slope 1.00")
@@ -45,7 +53,10 @@ def test_each_precomputed_picture_is_drawn_once(monkeypatch):
     panel = viz.explorer(setup, slope=viz.float_slider(1.0, 0.0, 2.0, 0.5, "slope"))
     pictures = panel.html.count("data:image/png;base64,") - 1  # the first is shown twice
     assert pictures == len(_precomputed.steps(panel.controls["slope"])) == 5
-    assert seen["draws"][0] == pictures
+    # each picture made once: a full draw (one draw event), or a blit over the kept background
+    assert len(seen["made"]) == pictures, seen["made"]
+    assert seen["draws"][0] == seen["made"].count("full")
+    assert seen["made"].count("full") + seen["made"].count("blit") == pictures
 
 
 def test_each_animation_frame_is_drawn_once():

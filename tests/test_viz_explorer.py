@@ -162,6 +162,7 @@ EXPLORERS = {
     "l1.blended_parabolas_explorer": l1.blended_parabolas_explorer,
     "l1.bspline_explorer": l1.bspline_explorer,
     "l1.nurbs_explorer": l1.nurbs_explorer,
+    "l1.multiplicity_explorer": l1.multiplicity_explorer,
     "l2.gauss_explorer": l2.gauss_explorer,
     "l2.table_explorer": l2.table_explorer,
     "l2.tolerance_explorer": l2.tolerance_explorer,
@@ -186,6 +187,12 @@ EXPLORERS = {
     "l5.velocity_explorer": l5.velocity_explorer,
     "l5.position_time_explorer": l5.position_time_explorer,
 }
+
+
+def test_the_live_tests_take_every_explorer_declared_with_a_setup():
+    from test_viz_site_blit import declared_explorers
+
+    assert {name.split("-")[0] for name in EXPLORERS} == declared_explorers()
 
 
 @pytest.mark.parametrize("name", sorted(EXPLORERS))
