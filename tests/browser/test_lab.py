@@ -1,5 +1,6 @@
 """Each lesson in a real JupyterLab: runs clean, every slider of every explorer redraws its
-picture, Lesson 1's points follow the mouse, every 3-D view turns when dragged, animations step.
+picture, Lesson 1's points and Lesson 4's path follow the mouse, every 3-D view turns when
+dragged, animations step.
 
 Explorers are live (ipympl canvases, :mod:`motionlib.viz._explorer`): a picture is the
 explorer's canvas as painted in the page. One JupyterLab session serves all five lessons.
@@ -14,6 +15,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 LESSONS = sorted(p.name for p in (ROOT / "lessons").glob("*.ipynb"))
+
+#: The lessons with explorers whose points follow the mouse, and how many such explorers.
+DRAGGING = {"01_interpolation.ipynb": 7, "04_path_following.ipynb": 1}
 
 #: The lessons with 3-D views, and how many of their explorers show one at least.
 TURNING = {"03_quaternions.ipynb": 3, "04_path_following.ipynb": 5}
@@ -30,7 +34,8 @@ def live_page(page):
 
 
 def check_drag_moves_points(page, name):
-    """Every Lesson 1 explorer with draggable points: point 1 follows a drag, the picture too."""
+    """Every explorer with draggable points (Lesson 1's curves, Lesson 4's path editor): point
+    1 follows a drag, the picture too."""
     dragged = 0
     for i, panel in enumerate(lab_ui.explorers(page)):
         points = lab_ui.handles(panel)
@@ -49,7 +54,7 @@ def check_drag_moves_points(page, name):
         )
         assert lab_ui.picture(panel) != before, f"{name} explorer {i}: the curve did not follow"
         dragged += 1
-    assert dragged >= 7, f"{name}: only {dragged} explorers have draggable points"
+    assert dragged >= DRAGGING[name], f"{name}: only {dragged} explorers have draggable points"
 
 
 def check_3d_views_turn(page, name):
@@ -89,7 +94,7 @@ def test_lesson_runs_and_every_explorer_responds(live_page, lab, name):
             where = f"{name} explorer {r['explorer']} slider {r['label']!r}"
             assert r["readouts"][0] != r["readouts"][1], f"{where}: the key did not move it"
             assert r["changed"], f"{where}: the picture did not change"
-        if name.startswith("01_"):
+        if name in DRAGGING:
             check_drag_moves_points(page, name)
         if name in TURNING:
             check_3d_views_turn(page, name)
