@@ -21,16 +21,16 @@ import ipywidgets as widgets
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from _explorers import EXPLORERS, declared_explorers
 from _livetools import live_session
 from _viztools import check_live_matches_static, other_value
 from matplotlib.backend_bases import MouseEvent
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from PIL import Image
 
-from motionlib import coaster, curves, viz
+from motionlib import curves, viz
 from motionlib.viz import _explorer
 from motionlib.viz import arclength as l2
-from motionlib.viz import easing as l5
 from motionlib.viz import interpolation as l1
 from motionlib.viz import paths as l4
 from motionlib.viz import rotation as l3
@@ -151,47 +151,8 @@ def test_live_panel_reports_a_callback_error_instead_of_dying(live):
 # Live: every explorer of every lesson
 # --------------------------------------------------------------------------------------------
 
-EXPLORERS = {
-    "l1.bernstein_explorer": l1.bernstein_explorer,
-    "l1.curve_explorer": lambda: l1.curve_explorer("bezier"),
-    "l1.curve_explorer-polyline": lambda: l1.curve_explorer("polyline"),
-    "l1.hermite_explorer": l1.hermite_explorer,
-    "l1.de_casteljau_explorer": l1.de_casteljau_explorer,
-    "l1.catmull_rom_explorer": l1.catmull_rom_explorer,
-    "l1.kochanek_bartels_explorer": l1.kochanek_bartels_explorer,
-    "l1.blended_parabolas_explorer": l1.blended_parabolas_explorer,
-    "l1.bspline_explorer": l1.bspline_explorer,
-    "l1.nurbs_explorer": l1.nurbs_explorer,
-    "l1.multiplicity_explorer": l1.multiplicity_explorer,
-    "l2.gauss_explorer": l2.gauss_explorer,
-    "l2.table_explorer": l2.table_explorer,
-    "l2.tolerance_explorer": l2.tolerance_explorer,
-    "l2.inverse_explorer": l2.inverse_explorer,
-    "l3.euler_explorer": l3.euler_explorer,
-    "l3.quaternion_explorer": l3.quaternion_explorer,
-    "l3.flight_explorer": l3.flight_explorer,
-    "l3.interpolation_speed_explorer": l3.interpolation_speed_explorer,
-    "l4.frame_explorer": l4.frame_explorer,
-    "l4.lean_explorer": l4.lean_explorer,
-    "l4.banking_explorer": l4.banking_explorer,
-    "l4.flight_explorer": l4.flight_explorer,
-    "l4.smoothing_explorer": l4.smoothing_explorer,
-    "l4.path_editor": l4.path_editor,
-    "l4.ride_explorer": lambda: l4.ride_explorer(
-        coaster.Ride(coaster.closed_track(l4.COASTER_POINTS))
-    ),
-    "l5.cubic_explorer": l5.cubic_explorer,
-    "l5.sinusoidal_pieces_explorer": l5.sinusoidal_pieces_explorer,
-    "l5.constant_acceleration_explorer": l5.constant_acceleration_explorer,
-    "l5.ease_explorer": l5.ease_explorer,
-    "l5.velocity_explorer": l5.velocity_explorer,
-    "l5.position_time_explorer": l5.position_time_explorer,
-}
-
 
 def test_the_live_tests_take_every_explorer_declared_with_a_setup():
-    from test_viz_site_blit import declared_explorers
-
     assert {name.split("-")[0] for name in EXPLORERS} == declared_explorers()
 
 
