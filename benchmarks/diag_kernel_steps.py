@@ -32,36 +32,31 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 
+#: The explorers with a 3-D axes of Lessons 3 and 4, and the smoothing explorer beside them.
+THREE_D = (
+    "l3.euler_explorer",
+    "l3.quaternion_explorer",
+    "l3.flight_explorer",
+    "l4.frame_explorer",
+    "l4.banking_explorer",
+    "l4.flight_explorer",
+    "l4.smoothing_explorer",
+    "l4.path_editor",
+    "l4.ride_explorer",
+)
+
+
 def _explorers(lesson: int | None) -> dict:
-    """The explorers of one lesson (None: the 3-D explorers of Lessons 3 and 4)."""
-    from motionlib import coaster
-    from motionlib.viz import easing as l5
-    from motionlib.viz import paths as l4
-    from motionlib.viz import rotation as l3
+    """The explorers of one lesson (Lessons 3 and 4: those of :data:`THREE_D`; None: all of
+    :data:`THREE_D`), taken from the tests' list of every explorer (``tests/_explorers.py``)."""
+    tests = str(ROOT / "tests")
+    if tests not in sys.path:
+        sys.path.insert(0, tests)
+    from _explorers import EXPLORERS
 
     if lesson == 5:
-        return {
-            "l5.cubic_explorer": l5.cubic_explorer,
-            "l5.sinusoidal_pieces_explorer": l5.sinusoidal_pieces_explorer,
-            "l5.constant_acceleration_explorer": l5.constant_acceleration_explorer,
-            "l5.ease_explorer": l5.ease_explorer,
-            "l5.velocity_explorer": l5.velocity_explorer,
-            "l5.position_time_explorer": l5.position_time_explorer,
-        }
-    found = {
-        "l3.euler_explorer": l3.euler_explorer,
-        "l3.quaternion_explorer": l3.quaternion_explorer,
-        "l3.flight_explorer": l3.flight_explorer,
-        "l4.frame_explorer": l4.frame_explorer,
-        "l4.banking_explorer": l4.banking_explorer,
-        "l4.flight_explorer": l4.flight_explorer,
-        "l4.smoothing_explorer": l4.smoothing_explorer,
-        "l4.path_editor": l4.path_editor,
-        "l4.ride_explorer": lambda: l4.ride_explorer(
-            coaster.Ride(coaster.closed_track(l4.COASTER_POINTS))
-        ),
-    }
-    return {k: v for k, v in found.items() if lesson is None or k.startswith(f"l{lesson}.")}
+        return {k: v for k, v in EXPLORERS.items() if k.startswith("l5.")}
+    return {k: EXPLORERS[k] for k in THREE_D if lesson is None or k.startswith(f"l{lesson}.")}
 
 
 def _values(control, steps: int) -> list:
