@@ -160,7 +160,7 @@ def no_figures_left():
 
 
 @pytest.mark.parametrize("name", EXPLORERS)
-def test_site_pictures_are_full_draws_of_fresh_figures_and_mostly_blitted(
+def test_the_first_and_last_site_pictures_are_fresh_figures_and_most_are_blitted(
     name, monkeypatch, no_figures_left
 ):
     """The start picture is what the site made before it blitted (a fresh figure saved); the
