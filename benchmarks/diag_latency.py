@@ -724,6 +724,7 @@ def run(
                         # the same timing as labdriver.press_and_time, with nothing but
                         # the key press and the wait for the picture between the CPU
                         # snapshots
+                        panel.evaluate(labdriver._ARM, 20_000)
                         before = process_times()
                         metrics = _page_metrics(cdp)
                         key = "ArrowLeft" if at_max else "ArrowRight"
@@ -731,10 +732,9 @@ def run(
                             handle.dispatch_event("keydown", {"key": key, "bubbles": True})
                         else:
                             page.keyboard.press(key)
-                        pressed = page.evaluate("window.__mlKeyDown")
-                        drawn = panel.evaluate(labdriver._NEXT_PICTURE, [pressed, 20_000])
+                        pressed, drawn = page.evaluate("window.__mlArmed")
                         used = cpu_between(before, process_times())
-                        if drawn < pressed:
+                        if not drawn > pressed > 0:
                             raise AssertionError("no new picture within 20 s")
                         ms = drawn - pressed
                         for key, value in _page_metrics(cdp).items():

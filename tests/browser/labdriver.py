@@ -24,7 +24,14 @@ def open_notebook(page: Page, url: str) -> None:
 
 def kernel_idle(page: Page) -> bool:
     """The status bar reads "Python 3 (ipykernel) | Idle"."""
-    return page.locator(".jp-StatusBar-TextItem", has_text="| Idle").count() > 0
+    # The page's own querySelectorAll, not a Playwright locator: a locator's query walks every
+    # shadow root of JupyterLab's page (about 15 ms of its main thread each time), and this is
+    # asked many times a second while a test waits.
+    return page.evaluate(_KERNEL_IDLE)
+
+
+_KERNEL_IDLE = """() => [...document.querySelectorAll('.jp-StatusBar-TextItem')]
+  .some((item) => item.textContent.includes('| Idle'))"""
 
 
 def wait_idle(page: Page, timeout: float = 60, settle: float = 0.5) -> None:
@@ -45,7 +52,10 @@ def wait_idle(page: Page, timeout: float = 60, settle: float = 0.5) -> None:
 def prompts(page: Page) -> list[str]:
     # textContent, not innerText: JupyterLab's default windowing (content-visibility) leaves
     # cells out of view unrendered, and their innerText empty
-    return [p.strip() for p in page.locator(CODE_PROMPTS).all_text_contents()]
+    return page.evaluate(
+        "(css) => [...document.querySelectorAll(css)].map((p) => p.textContent.trim())",
+        CODE_PROMPTS,
+    )
 
 
 def run_all(page: Page, timeout: float = 120) -> None:
@@ -198,7 +208,25 @@ PICTURE_CLOCK = """
     check();
   });
   // The moment a key press reaches the page (Playwright's own work before it is not ours).
-  document.addEventListener('keydown', () => { window.__mlKeyDown = performance.now(); }, true);
+  // ``__mlArm(panel, timeout)`` sets ``__mlArmed``: a promise of [the next keydown's time, the
+  // time of the panel's first picture after it], or [-1, -1] when either has not come within
+  // ``timeout`` ms. Armed before the key press, so that the driver asks the page nothing
+  // between the key press and the picture, as nobody does in a student's browser.
+  let armed = null;
+  window.__mlArm = (panel, timeout) => {
+    window.__mlArmed = new Promise((resolve) => {
+      const timer = setTimeout(() => { armed = null; resolve([-1, -1]); }, timeout);
+      armed = (pressed) => {
+        clearTimeout(timer);
+        const left = Math.max(timeout - (performance.now() - pressed), 0);
+        window.__mlNextPicture(panel, pressed, left).then((t) => resolve(t > 0 ? [pressed, t] : [-1, -1]));
+      };
+    });
+  };
+  document.addEventListener('keydown', () => {
+    window.__mlKeyDown = performance.now();
+    if (armed) { const go = armed; armed = null; go(window.__mlKeyDown); }
+  }, true);
   new MutationObserver((records) => {
     const now = performance.now();
     for (const record of records) {
@@ -221,6 +249,8 @@ _PICTURE_TIME = """(panel) => {
 }"""
 
 _NEXT_PICTURE = "(panel, [after, timeout]) => window.__mlNextPicture(panel, after, timeout)"
+
+_ARM = "(panel, timeout) => window.__mlArm(panel, timeout)"
 
 _PICTURE = """(panel) => {
   let best = null;
@@ -281,31 +311,55 @@ def wait_live_canvas(panel, timeout: float = 30) -> None:
     raise AssertionError("the explorer never showed a picture")
 
 
-def press_and_time(page: Page, panel, slider: int, timeout: float = 20) -> tuple[float, str]:
+#: Seconds between focusing a slider and pressing its key: a person clicks a slider (or tabs to
+#: it) and then presses a key, never within the same few milliseconds, and JupyterLab answers a
+#: focus inside a cell by making that cell the active one (its classes, its toolbar, a frame).
+FOCUS_PAUSE = 0.15
+
+
+def press_and_time(
+    page: Page, panel, slider: int, timeout: float = 20, pause: float = FOCUS_PAUSE
+) -> tuple[float, str]:
     """Press an arrow key on slider ``slider`` of ``panel``; the page time from the keydown event
     to the next new picture in the panel (ms), and the readout after the press.
 
     ArrowRight, or ArrowLeft when the slider is at its maximum. Raises when no picture comes.
+    ``panel``: a locator or, cheaper in a loop, its element handle.
     """
-    handle = panel.locator(SLIDER_HANDLE).nth(slider)
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    at_max = handle.get_attribute("aria-valuenow") == handle.get_attribute("aria-valuemax")
-    start = page.evaluate("performance.now()")
-    handle.press("ArrowLeft" if at_max else "ArrowRight")
-    # Timed from the keydown event in the page (stamped by the picture clock), not from the
-    # moment Playwright was asked to press, which adds its own checks and a round trip.
-    pressed = page.evaluate("window.__mlKeyDown || 0")
-    if pressed < start:
-        pressed = start
-    # One call that the page answers when the picture comes: polling the page every few ms
-    # kept this process, Playwright's driver and the page busy, and so slowed the kernel and
-    # the page it was timing on a two-core machine.
-    drawn = panel.evaluate(_NEXT_PICTURE, [pressed, timeout * 1000])
-    if drawn > pressed:
-        return drawn - pressed, panel.locator(".widget-readout").nth(slider).inner_text()
-    errors = panel.locator(".motionlib-error").all_inner_texts()
+    # Timed in the page, from the keydown event (Playwright's own work before it is not ours) to
+    # the panel's next picture. One call before the key press finds the slider, focuses it and
+    # tells the page what to wait for; one call after it is answered when the picture comes.
+    # Between them the driver asks the page nothing, as nobody does in a student's browser: a
+    # locator resolved there cost the page 15 ms of its main thread in the middle of the step,
+    # and polling kept this process, Playwright's driver and the page busy on the two cores the
+    # kernel was timed on.
+    at_max = panel.evaluate(_FOCUS_AND_ARM, [SLIDER_HANDLE, slider, timeout * 1000])
+    if pause:
+        page.wait_for_timeout(pause * 1000)
+    page.keyboard.press("ArrowLeft" if at_max else "ArrowRight")
+    pressed, drawn = page.evaluate("window.__mlArmed")
+    if drawn > pressed > 0:
+        return drawn - pressed, panel.evaluate(_READOUT, slider)
+    errors = panel.evaluate(
+        "(panel) => [...panel.querySelectorAll('.motionlib-error')].map((e) => e.innerText)"
+    )
     raise AssertionError(f"no new picture within {timeout} s of the key press {errors}")
+
+
+#: Find slider ``index`` of the panel, bring it into view, focus it and arm the picture clock;
+#: whether it is at its maximum. Raises in the page when the focus did not go to the slider.
+_FOCUS_AND_ARM = """(panel, [css, index, timeout]) => {
+  const handle = panel.querySelectorAll(css)[index];
+  if (!handle) throw new Error(`the panel has no slider ${index}`);
+  const box = handle.getBoundingClientRect();
+  if (box.top < 0 || box.bottom > window.innerHeight) handle.scrollIntoView({block: 'center'});
+  handle.focus();
+  if (document.activeElement !== handle) throw new Error(`slider ${index} did not take the focus`);
+  window.__mlArm(panel, timeout);
+  return handle.getAttribute('aria-valuenow') === handle.getAttribute('aria-valuemax');
+}"""
+
+_READOUT = "(panel, index) => panel.querySelectorAll('.widget-readout')[index].innerText"
 
 
 def settle(page: Page, panel, quiet: float = 0.4, timeout: float = 20) -> None:
@@ -383,25 +437,33 @@ def sweep_sliders(page: Page, quiet: float = 0.3) -> list[dict]:
     readouts before and after.
     """
     records = []
-    for p, panel in enumerate(explorers(page)):
-        panel.scroll_into_view_if_needed()
-        wait_live_canvas(panel)
-        count = panel.locator(SLIDER_HANDLE).count()
+    for p, located in enumerate(explorers(page)):
+        located.scroll_into_view_if_needed()
+        wait_live_canvas(located)
+        # the element itself, so that each call on it does not query the whole page again
+        panel = located.element_handle()
+        count = located.locator(SLIDER_HANDLE).count()
         settle(page, panel, quiet)
+        # what the panel shows after one step is what it shows before the next one: each
+        # picture is read once, after the step has settled (reading a canvas costs the page)
+        before = picture(panel)
         for s in range(count):
-            # the panel has settled: before its first slider, or after the previous one's step
-            before, reading = picture(panel), panel.locator(".widget-readout").nth(s).inner_text()
+            reading = panel.evaluate(_READOUT, s)
             latency, after_reading = press_and_time(page, panel, s)
             settle(page, panel, quiet)
-            label = panel.locator(".widget-slider .widget-label").nth(s).inner_text()
+            after = picture(panel)
+            label = panel.evaluate(
+                "(p, i) => p.querySelectorAll('.widget-slider .widget-label')[i].innerText", s
+            )
             records.append(
                 {
                     "explorer": p,
                     "slider": s,
                     "label": label,
                     "ms": latency,
-                    "changed": picture(panel) != before,
+                    "changed": after != before,
                     "readouts": (reading, after_reading),
                 }
             )
+            before = after
     return records

@@ -80,3 +80,38 @@ def test_no_picture_is_told_as_minus_one_once_the_wait_is_over(clocked):
     page.evaluate(PAINT_LATER, ["outside", 10])
     assert panel.evaluate(labdriver._NEXT_PICTURE, [after, 300]) == -1
     assert page.evaluate("document.getElementById('inside').__mlCount || 0") == 0
+
+
+#: Paint ``id`` at the next keydown, ``ms`` later (the page's timer).
+PAINT_AFTER_KEY = """([id, ms]) => document.addEventListener('keydown', () => setTimeout(() => {
+  document.getElementById(id).getContext('2d').putImageData(new ImageData(8, 8), 0, 0);
+}, ms), {once: true})"""
+
+
+def test_an_armed_wait_tells_the_key_press_and_the_first_picture_after_it(clocked):
+    """``press_and_time`` arms the page before the key press, then makes one call: a picture
+    painted before the key press is not the answer, the first one in the panel after it is, and
+    the key press's own time comes with it."""
+    page, panel = clocked
+    panel.evaluate(labdriver._ARM, 10_000)
+    page.evaluate(PAINT_LATER, ["inside", 0])
+    page.wait_for_function("document.getElementById('inside').__mlDrawn > 0")
+    before_key = drawn(page, "inside")
+    page.evaluate(PAINT_AFTER_KEY, ["outside", 10])
+    page.evaluate(PAINT_AFTER_KEY, ["inside", 80])
+    page.keyboard.press("ArrowRight")
+    pressed, told = page.evaluate("window.__mlArmed")
+    assert pressed == page.evaluate("window.__mlKeyDown")
+    assert before_key < pressed < drawn(page, "outside") < told
+    assert told == drawn(page, "inside")
+
+
+def test_an_armed_wait_without_a_key_press_or_without_a_picture_is_minus_one(clocked):
+    page, panel = clocked
+    panel.evaluate(labdriver._ARM, 300)
+    assert page.evaluate("window.__mlArmed") == [-1, -1]
+    panel.evaluate(labdriver._ARM, 300)
+    page.evaluate(PAINT_AFTER_KEY, ["outside", 10])
+    page.keyboard.press("ArrowRight")
+    assert page.evaluate("window.__mlArmed") == [-1, -1]
+    assert page.evaluate("document.getElementById('inside').__mlCount || 0") == 0
