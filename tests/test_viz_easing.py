@@ -480,6 +480,30 @@ def test_two_times_explorers_blit_most_single_key_steps_in_symmetric_stepped_lim
             check_acceleration_limits(fig, panel.kwargs)
 
 
+@pytest.mark.parametrize("make", TWO_TIMES)
+def test_two_times_explorers_blit_no_axis_when_only_the_acceleration_limits_moved(live, make):
+    """A step that moves the acceleration's limits draws that axes anew, axis and tick labels
+    with it: its axis need not join the front, which every later blit paints (an axis with
+    its tick labels was a third of each blit). Nor does a step that sets the same limits again
+    mark the axis changed."""
+    from matplotlib.axis import Axis
+
+    panel = make()
+    fig = panel.figure
+    kinds = []
+    for control in panel.kwargs_widgets:
+        start = control.value
+        for k in [*range(1, 4), *range(2, -4, -1), *range(-2, 1)]:
+            control.value = min(max(start + k * control.step, control.min), control.max)
+            kinds.append(fig.canvas.last_draw)
+    assert "axes" in kinds and "blit" in kinds, kinds
+    axes_of = {id(axis): ax for ax in fig.axes for axis in ax._axis_map.values()}
+    in_front = [axes_of[key] for key in fig.canvas._front if key in axes_of]
+    assert in_front == [], f"{len(in_front)} axis painted in every blit"
+    assert all(not isinstance(a, Axis) for ax in fig.axes for a in ax.get_children()
+               if id(a) in fig.canvas._front)  # fmt: skip
+
+
 @pytest.mark.parametrize(
     "value, bound",
     [(0.0, 1.0), (-3.0, 1.0), (1e-3, 1e-3), (0.0011, 2e-3), (1.0, 1.0), (1.5, 2.0), (2.0, 2.0),

@@ -29,7 +29,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from PIL import Image
 
 from motionlib import curves, viz
-from motionlib.viz import _explorer
+from motionlib.viz import _blit, _explorer
 from motionlib.viz import arclength as l2
 from motionlib.viz import interpolation as l1
 from motionlib.viz import paths as l4
@@ -529,17 +529,73 @@ def test_a_static_legend_a_moving_line_passes_under_is_painted_over_it():
     assert canvas.last_draw == "blit"
 
 
-def test_a_changed_limit_is_drawn_in_full():
+@pytest.mark.parametrize("marker", ["o", "D", "*", "s"])
+def test_markers_are_tested_one_by_one_against_a_legend_above_them(marker):
+    """Control points (markers, no line) whose bounding box takes in the legend while no marker
+    comes near it: a blit need not repaint the legend. A marker moved under the legend brings
+    it into the front, and the picture stays the full draw's (the legend above the marker)."""
+    fig = _explorer._live_figure(4, 3)
+    ax = fig.add_subplot()
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    (points,) = ax.plot([0.1, 0.85], [0.9, 0.2], ls="none", marker=marker, ms=12, label="keys")
+    ax.legend(loc="upper right", framealpha=0.5)
+    fig.canvas.draw()
+    legend = ax.get_legend()
+    for y in (0.3, 0.1, 0.2):
+        points.set_ydata([0.9, y])  # the box of both markers reaches over the legend
+        fig.canvas.draw_changed()
+        assert np.array_equal(on_screen(fig), full_draw(fig)), y
+    assert id(legend) not in fig.canvas._front
+    assert fig.canvas.last_draw == "blit"
+    box = legend.get_window_extent(fig.canvas.get_renderer())
+    inside = ax.transData.inverted().transform([box.x0 + 2, box.y0 - 4])
+    for dy in (0.0, -0.02, 0.02):  # a marker just under the legend's lower edge, then in it
+        points.set_data([0.1, inside[0]], [0.9, inside[1] + dy])
+        fig.canvas.draw_changed()
+        assert np.array_equal(on_screen(fig), full_draw(fig)), dy
+    assert id(legend) in fig.canvas._front
+
+
+def test_a_changed_limit_draws_the_axes_anew_with_the_full_draw_s_picture():
+    """New limits move everything the axes paints: it is drawn anew, axis and ticks with it
+    (the axis does not join the front that later blits paint); the steps after blit again."""
     fig, line, x = _legend_over_a_moving_line()
     line.set_ydata(0 * x - 0.5)
     fig.canvas.draw_changed()
     line.set_ydata(0 * x - 0.6)
     fig.canvas.draw_changed()
     assert fig.canvas.last_draw == "blit"
-    fig.axes[0].set_ylim(-2, 2)
-    fig.canvas.draw_changed()
-    assert fig.canvas.last_draw == "full"
-    assert np.array_equal(on_screen(fig), full_draw(fig))
+    for low, high in [(-2, 2), (-1.2, 1.2), (-3, 1)]:
+        fig.axes[0].set_ylim(low, high)
+        fig.canvas.draw_changed()
+        assert fig.canvas.last_draw == "axes", (low, high)
+        assert np.array_equal(on_screen(fig), full_draw(fig)), (low, high)
+        line.set_ydata(0 * x + low / 4)
+        fig.canvas.draw_changed()
+        assert fig.canvas.last_draw == "blit", (low, high)
+        assert np.array_equal(on_screen(fig), full_draw(fig)), (low, high)
+    axes = fig.axes[0]
+    assert not {id(axis) for axis in axes._axis_map.values()} & fig.canvas._front
+
+
+def test_a_spine_s_extent_follows_new_limits_before_it_is_drawn():
+    """A spine's outline is placed at its draw; its extent after new limits is where the next
+    draw puts it, not where the old limits did (which made a step draw in full)."""
+    fig, _, _ = _legend_over_a_moving_line()
+    renderer = fig.canvas.get_renderer()
+    left = fig.axes[0].spines["left"]
+    fig.axes[0].set_ylim(-10, 1)  # the spine's outline of the last draw now runs far off
+    found = _blit._extent(left, renderer)
+    fig.canvas.draw()
+    drawn = left.get_path().get_extents(left.get_transform())
+    assert found.y0 == pytest.approx(drawn.y0 - found_pad(left)), (found, drawn)
+    assert found.y1 == pytest.approx(drawn.y1 + found_pad(left)), (found, drawn)
+    assert fig.axes[0].bbox.y0 - 1 <= drawn.y0 and drawn.y1 <= fig.axes[0].bbox.y1 + 1
+
+
+def found_pad(patch) -> float:
+    return _blit.PAD + patch.get_linewidth() * patch.figure.dpi / 72.0
 
 
 def _two_panels(wspace: float | None = None):

@@ -12,7 +12,8 @@ needed). How they work:
 - **Front and background.** Artists an update changed (found by their ``stale`` flag, or a
   part's: a legend's text) form the *front*; so does every artist painted after (above) a front
   artist of its axes, in ``Axes.draw``'s order (stable sort by ``zorder``), wherever the two may
-  share pixels (padded extents overlap; a plain line is tested along its path), and a legend at
+  share pixels (padded extents overlap; a plain line is tested along its path, a line of
+  markers alone marker by marker), and a legend at
   ``loc="best"`` (it moves with the data). Everything else is the *background*. A full draw
   paints the background with the front left out (``set_animated``), keeps a copy of it
   (``copy_from_bbox``), then paints the front in paint order: the full draw's picture, since no
@@ -48,7 +49,8 @@ needed). How they work:
   figure (its patch alone) is put back, the axes is drawn there with its front left out, the
   background is kept again, and the front is painted as in a blit. This gives the full draw's
   picture when no other axes and no figure text paint in that region: the regions are checked
-  against every other axes' tight bounding box and every figure text (else a full draw).
+  against every other axes' tight bounding box and every figure text (else a full draw). The
+  axis of such an axes, which changed with its limits alone, does not join the front.
   Only 2-D axes are drawn anew so; otherwise (size, layout, a 3-D view) the figure is drawn
   in full.
 
@@ -70,6 +72,7 @@ from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from matplotlib.legend import Legend
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.spines import Spine
 from matplotlib.text import Text
 from matplotlib.transforms import Bbox
 from mpl_toolkits.mplot3d import art3d, proj3d
@@ -141,6 +144,10 @@ def _extent(artist, renderer):
     if isinstance(artist, Text) and artist.get_bbox_patch() is not None:
         return None  # its box is painted beyond the text's extent
     if isinstance(artist, Patch):
+        if isinstance(artist, Spine):
+            # A spine's outline follows its axes' limits only when it is drawn; placed now as
+            # its draw would (else it is where the old limits put it, far too long or short).
+            artist._adjust_location()
         # the outline itself (a spine's own extent would take in its axis's ticks, slowly)
         box = artist.get_path().get_extents(artist.get_transform())
     else:
@@ -160,11 +167,14 @@ def _placed_by_data(artist) -> bool:
 def _may_touch(low, low_box, high, high_box) -> bool:
     """Whether ``low`` (painted first) may share pixels with ``high``: their padded extents
     overlap (anything whose extent matplotlib does not give reliably counts as touching); a
-    plain line is tested along its path, not only by its bounding box."""
+    plain line is tested along its path, and a line of markers alone marker by marker, not
+    only by their bounding box."""
     if low_box is None or high_box is None:
         return True
     if not low_box.overlaps(high_box):
         return False
+    if _markers_only(low):
+        return _markers_touch(low, high_box)
     plain_line = (
         isinstance(low, Line2D)
         and low.get_marker() in ("None", None, "", " ")
@@ -177,6 +187,42 @@ def _may_touch(low, low_box, high, high_box) -> bool:
         grown = high_box.padded(PAD + low.get_linewidth() * low.figure.dpi / 72.0)
         return bool(path.intersects_bbox(grown, filled=False))
     return True
+
+
+def _markers_only(line) -> bool:
+    """A line drawn as its markers alone, one at every point (control points, keys)."""
+    return (
+        isinstance(line, Line2D)
+        and line.get_linestyle() in ("None", "none", "", " ")
+        and line.get_marker() not in ("None", "none", None, "", " ")
+        and line.get_markevery() is None
+    )
+
+
+def _markers_touch(line, box) -> bool:
+    """Whether a marker of ``line`` (each painted around its point: the marker's own path at
+    the marker size, its edge, the pad) reaches into ``box``."""
+    marker = line._marker  # the MarkerStyle the line paints (its path, in marker sizes)
+    shape = marker.get_path().get_extents(marker.get_transform())
+    points = line.get_transform().transform(line.get_xydata())
+    if not np.all(np.isfinite(points)):
+        return True
+    scale = line.figure.dpi / 72.0
+    reach = (
+        max(abs(shape.x0), abs(shape.x1), abs(shape.y0), abs(shape.y1))
+        * line.get_markersize()
+        * scale
+        + 0.5 * line.get_markeredgewidth() * scale
+        + PAD
+    )
+    grown = box.padded(reach)
+    inside = (
+        (points[:, 0] >= grown.x0)
+        & (points[:, 0] <= grown.x1)
+        & (points[:, 1] >= grown.y0)
+        & (points[:, 1] <= grown.y1)
+    )
+    return bool(inside.any())
 
 
 def _parts(artist) -> list[Any]:
@@ -701,6 +747,11 @@ class Blitting:
         for ax in changed:  # what its artists paint moved with the limits
             for artist in paint_order(ax):
                 self._extents.pop(id(artist), None)
+            # Its axes (ticks, tick labels) changed with the limits alone, and are drawn anew
+            # with the axes: kept out of the front, which every later blit paints, unless an
+            # artist below them touches them (:meth:`_close` adds them then).
+            for axis in ax._axis_map.values():
+                touched.discard(id(axis))
         need = self._needed_in_front(touched)
         if need is None:
             self._front = set()

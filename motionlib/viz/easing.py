@@ -315,7 +315,10 @@ def _two_times_explorer(
             note.set_text(f"{speed_name} = {level:.3f}")
             acceleration.relim()
             bound = _nice_bound(1.1 * np.max(np.abs(acceleration.dataLim.intervaly)))
-            acceleration.set_ylim(-bound, bound)
+            if (-bound, bound) != acceleration.get_ylim():
+                # setting the same limits again would still mark the axis changed, and a
+                # blit would then paint it and its tick labels anew in every step
+                acceleration.set_ylim(-bound, bound)
 
         return update
 
