@@ -557,6 +557,41 @@ def test_markers_are_tested_one_by_one_against_a_legend_above_them(marker):
     assert id(legend) in fig.canvas._front
 
 
+def test_an_unchanged_legend_over_unchanged_pixels_is_put_back_not_drawn_again(monkeypatch):
+    """A legend in the front (a moving line once passed under it) that has not changed, over
+    the very pixels of its last painting, is put back as it was painted then; a line under it,
+    or a new text of its own, paints it again. Every picture is the full draw's."""
+    from matplotlib.legend import Legend
+
+    fig, line, x = _legend_over_a_moving_line()
+    canvas = fig.canvas
+    legend = fig.axes[0].get_legend()
+    line.set_ydata(0 * x + 1.0)  # under the legend: it joins the front
+    canvas.draw_changed()
+    assert id(legend) in canvas._front
+    drawn = []
+    original = Legend.draw
+    monkeypatch.setattr(Legend, "draw", lambda self, r: (drawn.append(self), original(self, r)))
+
+    def step(level, painted):
+        line.set_ydata(0 * x + level)
+        drawn.clear()
+        canvas.draw_changed()
+        assert canvas.last_draw == "blit", level
+        assert len(drawn) == painted, (level, drawn)
+        assert np.array_equal(on_screen(fig), full_draw(fig)), level
+
+    step(-0.9, 1)  # the pixels under the legend changed: the line left them
+    for level in (-0.8, -0.7, -0.6):
+        step(level, 0)
+    step(1.0, 1)  # under it again
+    step(-0.5, 1)
+    step(-0.4, 0)
+    legend.get_texts()[0].set_text("moved")
+    step(-0.3, 1)
+    step(-0.2, 0)
+
+
 def test_a_changed_limit_draws_the_axes_anew_with_the_full_draw_s_picture():
     """New limits move everything the axes paints: it is drawn anew, axis and ticks with it
     (the axis does not join the front that later blits paint); the steps after blit again."""

@@ -390,6 +390,9 @@ class Blitting:
         self._front: set[int] = set()
         #: Painted extents of the artists (by id) since the last full draw.
         self._extents: dict[int, Any] = {}
+        #: For a legend or text (by id): the region it last painted, the pixels there before
+        #: and after (:meth:`_paint`).
+        self._painted: dict[int, tuple] = {}
         self._key: tuple | None = None
         #: The bare figure (its patch alone) as RGBA pixels, kept at each full draw.
         self._bare: np.ndarray | None = None
@@ -532,9 +535,57 @@ class Blitting:
         self._picture_ready()
 
     def _paint(self, artists: list[Any]) -> None:
+        """Paint ``artists`` in order over the buffer. A legend or plain text that has not
+        changed since its last painting, painted over the very pixels it was painted over
+        then, leaves the very pixels it left then (the same drawing over the same pixels):
+        those are put back instead of drawing it again (its text is most of a blit's cost)."""
         renderer = self.get_renderer()
+        pixels = np.asarray(renderer.buffer_rgba())
         for artist in artists:
+            region = self._memo_region(artist, renderer, pixels.shape)
+            if region is None:
+                self._painted.pop(id(artist), None)
+                artist.draw(renderer)
+                continue
+            kept = self._painted.get(id(artist))
+            below = pixels[region]
+            if (
+                kept is not None
+                and not _changed(artist)
+                and kept[0] == region
+                and np.array_equal(kept[1], below)
+            ):
+                pixels[region] = kept[2]
+                continue
+            before = below.copy()
             artist.draw(renderer)
+            self._painted[id(artist)] = (region, before, pixels[region].copy())
+
+    def _memo_region(self, artist, renderer, shape) -> tuple[slice, slice] | None:
+        """The pixels (rows, columns of the buffer) a legend or plain text paints: its padded
+        extent; None for any other artist, or one whose extent matplotlib does not give
+        reliably (a text with a box, a shadowed legend, an annotation's arrow), or a legend at
+        ``loc="best"``."""
+        if not isinstance(artist, (Legend, Text)) or isinstance(artist, art3d.Text3D):
+            return None
+        if type(artist).__name__ == "Annotation" or getattr(artist, "shadow", False):
+            return None
+        if not artist.get_visible() or _placed_by_data(artist):
+            return None  # (a legend at "best" finds its place by searching the data: twice)
+        box = self._extents.get(id(artist))
+        if box is None:
+            box = _extent(artist, renderer)
+        if box is None:
+            return None
+        height, width = shape[:2]
+        left, right = max(0, int(np.floor(box.x0))), min(width, int(np.ceil(box.x1)))
+        top, bottom = (
+            max(0, int(np.floor(height - box.y1))),
+            min(height, int(np.ceil(height - box.y0))),
+        )
+        if left >= right or top >= bottom:
+            return None
+        return slice(top, bottom), slice(left, right)
 
     def _changed_artists(self) -> set[int] | None:
         """The artists (by id) an update changed, each axes' legend at ``loc="best"`` with
