@@ -4,9 +4,13 @@ A JupyterLab over a temporary copy of the lessons (``tests/browser/labserver.py`
 Chromium (Playwright, ``/usr/bin/chromium``): each lesson is opened and run, then every slider of
 every explorer gets one arrow-key press, and the page's own clock (``performance.now()``) times
 the press to the next painting of that explorer's picture (an ipympl canvas's ``drawImage``, or
-a new inline ``<img>``). JupyterLab keeps its own windowing of the notebook, as a student's
-browser does (the browser tests render every cell instead, to read them all). The median and the 90th percentile over all sliders of all lessons are
-reported against 120 ms and 250 ms, and the median of each lesson beside them.
+a new inline ``<img>``). The driver focuses the slider and tells the page what to wait for
+(``labdriver.press_and_time``), presses the key 0.15 s later, as a person's key press follows
+their click, and asks the page nothing until the picture comes: a student's browser runs no
+Playwright queries in the middle of a step. JupyterLab keeps its own windowing of the
+notebook, as a student's browser does (the browser tests render every cell instead, to read
+them all). The median and the 90th percentile over all sliders of all lessons are reported
+against 120 ms and 250 ms, and the median of each lesson beside them.
 
 ``MOTIONLIB_VIZ=static python3 course.py bench browser`` measures the inline-PNG explorers (the
 way every explorer drew before the live canvases) for comparison. ``--quick`` measures Lesson 1
