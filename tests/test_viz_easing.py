@@ -458,6 +458,20 @@ def check_acceleration_limits(fig, where):
     assert below < largest, (where, high, largest)
 
 
+def single_key_steps(panel, check=None) -> list[str]:
+    """Each slider of the panel one step at a time up, down past its start and back (as arrow
+    keys move it), ``check()`` after each step; how each picture was made."""
+    kinds = []
+    for control in panel.kwargs_widgets:
+        start = control.value
+        for k in [*range(1, 4), *range(2, -4, -1), *range(-2, 1)]:
+            control.value = min(max(start + k * control.step, control.min), control.max)
+            kinds.append(panel.figure.canvas.last_draw)
+            if check is not None:
+                check()
+    return kinds
+
+
 @pytest.mark.parametrize("make", TWO_TIMES)
 def test_two_times_explorers_blit_most_single_key_steps_in_symmetric_stepped_limits(live, make):
     """A key press moves a slider by one step: the acceleration's limits (symmetric, in half-
@@ -465,13 +479,7 @@ def test_two_times_explorers_blit_most_single_key_steps_in_symmetric_stepped_lim
     every step drew that axes anew); then both sliders to the ends of their ranges."""
     panel = make()
     fig = panel.figure
-    kinds = []
-    for control in panel.kwargs_widgets:
-        start = control.value
-        for k in [*range(1, 4), *range(2, -4, -1), *range(-2, 1)]:
-            control.value = min(max(start + k * control.step, control.min), control.max)
-            kinds.append(fig.canvas.last_draw)
-            check_acceleration_limits(fig, panel.kwargs)
+    kinds = single_key_steps(panel, lambda: check_acceleration_limits(fig, panel.kwargs))
     assert kinds.count("blit") >= 2 * len(kinds) // 3, kinds
     first, second = panel.kwargs_widgets
     for a in (first.min + first.step, first.max):
@@ -490,12 +498,7 @@ def test_two_times_explorers_blit_no_axis_when_only_the_acceleration_limits_move
 
     panel = make()
     fig = panel.figure
-    kinds = []
-    for control in panel.kwargs_widgets:
-        start = control.value
-        for k in [*range(1, 4), *range(2, -4, -1), *range(-2, 1)]:
-            control.value = min(max(start + k * control.step, control.min), control.max)
-            kinds.append(fig.canvas.last_draw)
+    kinds = single_key_steps(panel)
     assert "axes" in kinds and "blit" in kinds, kinds
     axes_of = {id(axis): ax for ax in fig.axes for axis in ax._axis_map.values()}
     in_front = [axes_of[key] for key in fig.canvas._front if key in axes_of]
