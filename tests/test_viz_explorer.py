@@ -592,6 +592,51 @@ def test_an_unchanged_legend_over_unchanged_pixels_is_put_back_not_drawn_again(m
     step(-0.2, 0)
 
 
+def test_a_text_with_a_wide_stroke_is_drawn_again_over_a_line_moving_under_its_stroke():
+    """A path effect paints beyond the text's extent: what a line changes there, under the
+    stroke, is painted over by the text again (not put back from its last painting)."""
+    from matplotlib import patheffects
+
+    fig = _explorer._live_figure(4, 3)
+    ax = fig.add_subplot()
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    label = ax.text(0.5, 0.5, "TEXT", ha="center", va="center", fontsize=14, zorder=5)
+    label.set_path_effects([patheffects.withStroke(linewidth=24, foreground="orange")])
+    (line,) = ax.plot([0.1, 0.9], [0.2, 0.2], lw=2)
+    fig.canvas.draw()
+    box = label.get_window_extent(fig.canvas.get_renderer())
+    top = ax.transData.inverted().transform([0, box.y1 + 8])[1]  # under the stroke alone
+    for y in (0.5, 0.2, top, 0.25, top + 0.01, 0.3):
+        line.set_ydata([y, y])
+        fig.canvas.draw_changed()
+        assert np.array_equal(on_screen(fig), full_draw(fig)), y
+    assert fig.canvas.last_draw == "blit"
+
+
+def test_a_legend_s_big_marker_over_its_frame_is_painted_over_a_line_moving_under_it():
+    """A legend handle's marker is drawn at its own size, beyond a small handle's box and even
+    the frame: a line moving under that overhang alone touches the legend, and what it changes
+    there is painted over by the legend again."""
+    fig = _explorer._live_figure(4, 3)
+    ax = fig.add_subplot()
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.plot([], [], ls="none", marker="o", ms=40, color="tab:red", label="key")
+    ax.legend(loc="center", framealpha=0.5)
+    (line,) = ax.plot([0.1, 0.9], [0.1, 0.1], lw=2)
+    fig.canvas.draw()
+    frame = ax.get_legend().get_window_extent(fig.canvas.get_renderer())
+    below = ax.transData.inverted().transform([0, frame.y0 - 12])[1]  # under the marker alone
+    # first never under the frame (the legend must join the front for its marker alone), then
+    # under it too (the legend in the front: painted again, not put back)
+    for y in (0.1, below, 0.15, below - 0.01, 0.5, 0.1, below, 0.2):
+        line.set_ydata([y, y])
+        fig.canvas.draw_changed()
+        assert np.array_equal(on_screen(fig), full_draw(fig)), y
+    assert fig.canvas.last_draw == "blit"
+
+
 def test_a_changed_limit_draws_the_axes_anew_with_the_full_draw_s_picture():
     """New limits move everything the axes paints: it is drawn anew, axis and ticks with it
     (the axis does not join the front that later blits paint); the steps after blit again."""

@@ -155,6 +155,11 @@ def _extent(artist, renderer):
     pad = PAD
     if isinstance(artist, (Line2D, Patch)):
         pad += (artist.get_linewidth() or 0.0) * artist.figure.dpi / 72.0
+    if isinstance(artist, Legend):
+        overhang = _legend_overhang(artist)
+        if overhang is None:
+            return None
+        pad += overhang
     box = box.padded(pad)
     return box if np.all(np.isfinite(box.extents)) else None
 
@@ -199,23 +204,22 @@ def _markers_only(line) -> bool:
     )
 
 
+def _marker_reach(line) -> float:
+    """How far (points) a line's marker paints from its point: its own path at the marker
+    size, and half its edge."""
+    marker = line._marker  # the MarkerStyle the line paints (its path, in marker sizes)
+    shape = marker.get_path().get_extents(marker.get_transform())
+    furthest = max(abs(shape.x0), abs(shape.x1), abs(shape.y0), abs(shape.y1))
+    return furthest * line.get_markersize() + 0.5 * line.get_markeredgewidth()
+
+
 def _markers_touch(line, box) -> bool:
     """Whether a marker of ``line`` (each painted around its point: the marker's own path at
     the marker size, its edge, the pad) reaches into ``box``."""
-    marker = line._marker  # the MarkerStyle the line paints (its path, in marker sizes)
-    shape = marker.get_path().get_extents(marker.get_transform())
     points = line.get_transform().transform(line.get_xydata())
     if not np.all(np.isfinite(points)):
         return True
-    scale = line.figure.dpi / 72.0
-    reach = (
-        max(abs(shape.x0), abs(shape.x1), abs(shape.y0), abs(shape.y1))
-        * line.get_markersize()
-        * scale
-        + 0.5 * line.get_markeredgewidth() * scale
-        + PAD
-    )
-    grown = box.padded(reach)
+    grown = box.padded(_marker_reach(line) * line.figure.dpi / 72.0 + PAD)
     inside = (
         (points[:, 0] >= grown.x0)
         & (points[:, 0] <= grown.x1)
@@ -223,6 +227,27 @@ def _markers_touch(line, box) -> bool:
         & (points[:, 1] <= grown.y1)
     )
     return bool(inside.any())
+
+
+def _legend_overhang(legend) -> float | None:
+    """How far (pixels) a legend may paint beyond its frame: half its frame's line, or a
+    handle's marker (:func:`_marker_reach`) or half its line, drawn at its own size from the
+    middle of the handle's box however small that box is; None for a handle of another
+    kind."""
+    reach = 0.5 * legend.legendPatch.get_linewidth()
+    for handle in legend.legend_handles:
+        if handle is None:
+            continue
+        if isinstance(handle, Line2D):
+            if handle.get_marker() not in ("None", "none", None, "", " "):
+                reach = max(reach, _marker_reach(handle))
+            if handle.get_linestyle() not in ("None", "none", "", " "):
+                reach = max(reach, 0.5 * handle.get_linewidth())
+        elif isinstance(handle, Patch):
+            reach = max(reach, 0.5 * handle.get_linewidth())
+        else:
+            return None
+    return reach * legend.figure.dpi / 72.0
 
 
 def _parts(artist) -> list[Any]:
@@ -564,14 +589,16 @@ class Blitting:
     def _memo_region(self, artist, renderer, shape) -> tuple[slice, slice] | None:
         """The pixels (rows, columns of the buffer) a legend or plain text paints: its padded
         extent; None for any other artist, or one whose extent matplotlib does not give
-        reliably (a text with a box, a shadowed legend, an annotation's arrow), or a legend at
-        ``loc="best"``."""
+        reliably (a text with a box, a shadowed legend, an annotation's arrow, path effects), or
+        a legend at ``loc="best"``."""
         if not isinstance(artist, (Legend, Text)) or isinstance(artist, art3d.Text3D):
             return None
         if type(artist).__name__ == "Annotation" or getattr(artist, "shadow", False):
             return None
         if not artist.get_visible() or _placed_by_data(artist):
             return None  # (a legend at "best" finds its place by searching the data: twice)
+        if any(part.get_path_effects() for part in _parts(artist)):
+            return None  # a stroke or shadow paints beyond the extent
         box = self._extents.get(id(artist))
         if box is None:
             box = _extent(artist, renderer)

@@ -429,8 +429,10 @@ def drag_on_canvas(page: Page, panel, start: tuple[float, float], by: tuple[floa
     page.mouse.up()
 
 
-def sweep_sliders(page: Page, quiet: float = 0.3) -> list[dict]:
-    """Press an arrow key once on every slider of every explorer of the open notebook.
+def sweep_sliders(page: Page, quiet: float = 0.3, pause: float = FOCUS_PAUSE) -> list[dict]:
+    """Press an arrow key once on every slider of every explorer of the open notebook
+    (``pause``: seconds from the focus to the key, see :data:`FOCUS_PAUSE`; a test that times
+    nothing needs none).
 
     Returns one record per slider: explorer and slider index, the slider's description, the
     latency from the key press to the new picture (ms), whether the picture changed, and the
@@ -449,7 +451,7 @@ def sweep_sliders(page: Page, quiet: float = 0.3) -> list[dict]:
         before = picture(panel)
         for s in range(count):
             reading = panel.evaluate(_READOUT, s)
-            latency, after_reading = press_and_time(page, panel, s)
+            latency, after_reading = press_and_time(page, panel, s, pause=pause)
             settle(page, panel, quiet)
             after = picture(panel)
             label = panel.evaluate(

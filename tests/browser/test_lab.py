@@ -88,7 +88,7 @@ def test_lesson_runs_and_every_explorer_responds(live_page, lab, name):
         assert not errors, f"{name}: error output after Run All:\n" + "\n---\n".join(errors)
         assert page.locator(".motionlib-explorer canvas").count() > 0, f"{name}: no live canvas"
 
-        records = lab_ui.sweep_sliders(page, QUIET)
+        records = lab_ui.sweep_sliders(page, QUIET, pause=0)  # nothing is timed here
         assert records, f"{name}: no slider"
         for r in records:
             where = f"{name} explorer {r['explorer']} slider {r['label']!r}"
