@@ -528,6 +528,9 @@ class Blitting:
             self._plain_draw()
             return
         self._front = need
+        # What a legend or text painted over before (:meth:`_paint`) is kept from blits only:
+        # one drawn in the background meanwhile may have changed unseen.
+        self._painted = {}
         # An axis' tight box stays measured while the axis has not changed (its stale flag,
         # which the draw clears: read it now) and its key holds (:meth:`_axis_box`); a 3-D
         # axes' axes are measured anew (their boxes follow the view).
@@ -561,8 +564,8 @@ class Blitting:
 
     def _paint(self, artists: list[Any]) -> None:
         """Paint ``artists`` in order over the buffer. A legend or plain text that has not
-        changed since its last painting, painted over the very pixels it was painted over
-        then, leaves the very pixels it left then (the same drawing over the same pixels):
+        changed since its last painting, where it was then, over the very pixels it was painted
+        over then, leaves the very pixels it left then (the same drawing over the same pixels):
         those are put back instead of drawing it again (its text is most of a blit's cost)."""
         renderer = self.get_renderer()
         pixels = np.asarray(renderer.buffer_rgba())
@@ -584,7 +587,13 @@ class Blitting:
                 continue
             before = below.copy()
             artist.draw(renderer)
-            self._painted[id(artist)] = (region, before, pixels[region].copy())
+            # Kept only when it painted where it was measured before (a draw may place it:
+            # a title above what it would overlap), measured afresh now.
+            self._extents.pop(id(artist), None)
+            if self._memo_region(artist, renderer, pixels.shape) == region:
+                self._painted[id(artist)] = (region, before, pixels[region].copy())
+            else:
+                self._painted.pop(id(artist), None)
 
     def _memo_region(self, artist, renderer, shape) -> tuple[slice, slice] | None:
         """The pixels (rows, columns of the buffer) a legend or plain text paints: its padded
@@ -601,7 +610,7 @@ class Blitting:
             return None  # a stroke or shadow paints beyond the extent
         box = self._extents.get(id(artist))
         if box is None:
-            box = _extent(artist, renderer)
+            box = self._extents[id(artist)] = _extent(artist, renderer)
         if box is None:
             return None
         height, width = shape[:2]
