@@ -73,7 +73,7 @@ from matplotlib.legend import Legend
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.spines import Spine
-from matplotlib.text import Text
+from matplotlib.text import Annotation, Text
 from matplotlib.transforms import Bbox
 from mpl_toolkits.mplot3d import art3d, proj3d
 
@@ -194,12 +194,26 @@ def _may_touch(low, low_box, high, high_box) -> bool:
     return True
 
 
+#: What a line's marker or line style is when it draws none.
+_NO_MARKER = ("None", "none", None, "", " ")
+_NO_LINE = ("None", "none", "", " ")
+
+
+def _pixels_of(box, shape) -> tuple[slice, slice]:
+    """The rows and columns of a buffer of ``shape`` (rows from the top) that a display box
+    (pixels, y upwards) covers, whole pixels, clipped to the buffer."""
+    height, width = shape[:2]
+    left, right = max(0, int(np.floor(box.x0))), min(width, int(np.ceil(box.x1)))
+    top, bottom = max(0, int(np.floor(height - box.y1))), min(height, int(np.ceil(height - box.y0)))
+    return slice(top, bottom), slice(left, right)
+
+
 def _markers_only(line) -> bool:
     """A line drawn as its markers alone, one at every point (control points, keys)."""
     return (
         isinstance(line, Line2D)
-        and line.get_linestyle() in ("None", "none", "", " ")
-        and line.get_marker() not in ("None", "none", None, "", " ")
+        and line.get_linestyle() in _NO_LINE
+        and line.get_marker() not in _NO_MARKER
         and line.get_markevery() is None
     )
 
@@ -239,9 +253,9 @@ def _legend_overhang(legend) -> float | None:
         if handle is None:
             continue
         if isinstance(handle, Line2D):
-            if handle.get_marker() not in ("None", "none", None, "", " "):
+            if handle.get_marker() not in _NO_MARKER:
                 reach = max(reach, _marker_reach(handle))
-            if handle.get_linestyle() not in ("None", "none", "", " "):
+            if handle.get_linestyle() not in _NO_LINE:
                 reach = max(reach, 0.5 * handle.get_linewidth())
         elif isinstance(handle, Patch):
             reach = max(reach, 0.5 * handle.get_linewidth())
@@ -602,7 +616,7 @@ class Blitting:
         a legend at ``loc="best"``."""
         if not isinstance(artist, (Legend, Text)) or isinstance(artist, art3d.Text3D):
             return None
-        if type(artist).__name__ == "Annotation" or getattr(artist, "shadow", False):
+        if isinstance(artist, Annotation) or getattr(artist, "shadow", False):
             return None
         if not artist.get_visible() or _placed_by_data(artist):
             return None  # (a legend at "best" finds its place by searching the data: twice)
@@ -613,15 +627,10 @@ class Blitting:
             box = self._extents[id(artist)] = _extent(artist, renderer)
         if box is None:
             return None
-        height, width = shape[:2]
-        left, right = max(0, int(np.floor(box.x0))), min(width, int(np.ceil(box.x1)))
-        top, bottom = (
-            max(0, int(np.floor(height - box.y1))),
-            min(height, int(np.ceil(height - box.y0))),
-        )
-        if left >= right or top >= bottom:
+        rows, columns = _pixels_of(box, shape)
+        if rows.start >= rows.stop or columns.start >= columns.stop:
             return None
-        return slice(top, bottom), slice(left, right)
+        return rows, columns
 
     def _changed_artists(self) -> set[int] | None:
         """The artists (by id) an update changed, each axes' legend at ``loc="best"`` with
@@ -790,15 +799,9 @@ class Blitting:
         renderer = self.get_renderer()
         self.restore_region(self._background)
         pixels = np.asarray(renderer.buffer_rgba())
-        height, width = pixels.shape[:2]
         for ax in changed:
-            box = areas[id(ax)]
-            left, right = max(0, int(np.floor(box.x0))), min(width, int(np.ceil(box.x1)))
-            top, bottom = (
-                max(0, int(np.floor(height - box.y1))),
-                min(height, int(np.ceil(height - box.y0))),
-            )
-            pixels[top:bottom, left:right] = self._bare[top:bottom, left:right]
+            region = _pixels_of(areas[id(ax)], pixels.shape)
+            pixels[region] = self._bare[region]
             front = [a for a in paint_order(ax) if id(a) in self._front]
             for artist in front:
                 artist.set_animated(True)
